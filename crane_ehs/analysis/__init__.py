@@ -1,0 +1,1 @@
+"""Design-space analysis built on :mod:`crane_ehs.core`: sweeps, Lyapunov maps, plots."""

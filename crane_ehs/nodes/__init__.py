@@ -1,0 +1,1 @@
+"""Thin rclpy node shells: parameters in, core call, message out. No equations here."""

@@ -1,0 +1,74 @@
+"""Build script for crane_ehs: an ament_python package that also installs with plain pip."""
+
+from glob import glob
+import os
+
+from setuptools import find_packages, setup
+
+package_name = 'crane_ehs'
+
+
+def _tree(src):
+    """Map every file under ``src`` to ``share/crane_ehs/<src>/...`` keeping sub-folders."""
+    out = {}
+    for path in glob(os.path.join(src, '**', '*'), recursive=True):
+        if os.path.isfile(path):
+            dest = os.path.join('share', package_name, os.path.dirname(path))
+            out.setdefault(dest, []).append(path)
+    return sorted(out.items())
+
+
+NODES = ['hoist_node', 'ehs_node', 'sensor_node', 'recorder', 'replay']
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*', 'bench']),
+    package_data={package_name: ['py.typed']},
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        *_tree('config'),
+    ],
+    python_requires='>=3.10',
+    install_requires=[
+        'numpy>=1.24',
+        'scipy>=1.10',
+        'numba>=0.59',
+        'PyYAML>=6',
+        'matplotlib>=3.7',
+        'mcap>=1.1',
+        'tqdm>=4.60',
+    ],
+    extras_require={
+        # On a ROS 2 install these come from the system (rosdep keys in package.xml).
+        'ros': [
+            'ros-jazzy-rclpy[fastrtps]',
+            'ros-jazzy-common-interfaces',
+        ],
+        'dask': ['dask[distributed]>=2024.1'],
+        'test': [
+            'pytest>=7',
+            'pytest-timeout>=2.1',
+            'hypothesis>=6.80',
+            'rosbags>=0.10',
+            'mcap-ros2-support>=0.5',
+            'colcon-core',
+            'colcon-ros',
+            'colcon-python-setup-py',
+            'ruff>=0.5',
+        ],
+    },
+    zip_safe=True,
+    maintainer='crane_ehs maintainers',
+    maintainer_email='crane-ehs@example.com',
+    description='Crane hoist + piezoelectric motion energy harvester + sensor-node budget (ROS 2)',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'crane-ehs = crane_ehs.cli:main',
+            *[f'{n} = crane_ehs.nodes.{n}:main' for n in NODES],
+        ],
+    },
+)
