@@ -71,3 +71,8 @@ def test_replace_and_flat_roundtrip():
     assert Outer.from_dict(p.to_flat()) == p
     names = [r['name'] for r in describe(Outer)]
     assert names == ['mass_kg', 'mode', 'n_steps', 'table', 'inner.k_n_per_m']
+
+
+def test_from_dict_errors_carry_the_dotted_name():
+    with pytest.raises(ValueError, match=r'^model\.inner\.k_n_per_m = -2\.0 is out of range'):
+        Outer.from_dict({'inner': {'k_n_per_m': -2.0}}, where='model')

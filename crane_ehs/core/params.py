@@ -190,6 +190,10 @@ class Params:
                     raise ValueError(msg)
                 kwargs[key] = tp.from_dict(value, where=sub_where)
             else:
+                spec = _spec(names[key])
+                if spec is not None:
+                    # Validate here so the message carries the full dotted parameter name.
+                    value = _coerce(sub_where, value, tp, spec)
                 kwargs[key] = value
         try:
             return cls(**kwargs)

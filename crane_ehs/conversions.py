@@ -1,0 +1,172 @@
+"""
+Core state <-> ROS messages, in one place, field by field.
+
+Time: sim time in seconds inside the cores; ``builtin_interfaces/Time`` on the wire (integer
+nanoseconds split into ``sec`` / ``nanosec``, rounded to the nearest nanosecond).
+
+Messages built here
+-------------------
+``sensor_msgs/JointState`` (``joint_states``)
+    One entry per hoist degree of freedom, names from
+    :data:`crane_ehs.core.hoist.JOINT_NAMES`. Rotational joints (motor_rotor, clutch,
+    gear_input, drum, bottom_block_sheave): position [rad], velocity [rad/s], effort [N·m].
+    Linear joints (girder, drum_axle, load, bottom_block): position [m], velocity [m/s],
+    effort [N]. Load and bottom block positive up, girder and drum axle positive down.
+``std_msgs/Float64`` (``ehs/voltage`` [V], ``ehs/power`` [W], ``ehs/energy`` [J])
+``sensor_msgs/BatteryState`` (``sensor_node/battery``)
+    ``voltage`` storage voltage [V]; ``charge`` stored charge above 0 V [A·h] (C·V/3600 for a
+    supercapacitor); ``capacity`` and ``design_capacity`` at the overvoltage limit [A·h];
+    ``percentage`` state of charge in [0, 1]; ``power_supply_status`` CHARGING while the
+    charger runs, else DISCHARGING (output enabled) or NOT_CHARGING; ``present`` True;
+    ``current`` NaN (not modelled per sample, as the message allows).
+``sensor_msgs/Imu`` (``sensor_node/hook_acceleration``)
+    What the powered sensor measures: the hook (bottom block) acceleration along +z (up)
+    [m/s²]; orientation and angular velocity unknown (covariance[0] = -1 as REP 145 asks).
+``diagnostic_msgs/DiagnosticArray`` (``/diagnostics``)
+    One status per node; key/value pairs as strings.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping, Sequence
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import BatteryState, Imu, JointState
+from std_msgs.msg import Float64
+
+__all__ = [
+    'battery_state', 'clock', 'diagnostic_array', 'float64', 'hook_imu', 'joint_state',
+    'stamp_to_s', 'time_from_s', 'time_from_ns', 'joint_sample',
+]
+
+_NS = 1_000_000_000
+
+
+def time_from_ns(t_ns: int) -> Time:
+    """``builtin_interfaces/Time`` from integer nanoseconds (t_ns >= 0)."""
+    sec, nsec = divmod(int(t_ns), _NS)
+    return Time(sec=sec, nanosec=nsec)
+
+
+def time_from_s(t_s: float) -> Time:
+    """``builtin_interfaces/Time`` from seconds, rounded to the nearest nanosecond."""
+    return time_from_ns(round(t_s * _NS))
+
+
+def stamp_to_s(stamp: Time) -> float:
+    """Seconds from a ``builtin_interfaces/Time``."""
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def clock(t_s: float) -> Clock:
+    """``rosgraph_msgs/Clock`` for sim time ``t_s`` [s]."""
+    return Clock(clock=time_from_s(t_s))
+
+
+def joint_state(t_s: float, names: Sequence[str], position: Sequence[float],
+                velocity: Sequence[float], effort: Sequence[float],
+                frame_id: str = '') -> JointState:
+    """``sensor_msgs/JointState`` stamped at sim time ``t_s`` (units per joint, see above)."""
+    msg = JointState()
+    msg.header.stamp = time_from_s(t_s)
+    msg.header.frame_id = frame_id
+    msg.name = list(names)
+    msg.position = [float(v) for v in position]
+    msg.velocity = [float(v) for v in velocity]
+    msg.effort = [float(v) for v in effort]
+    return msg
+
+
+def joint_sample(msg: JointState, joint: str) -> tuple[float, float | None, float | None]:
+    """
+    ``(t_s, position, velocity)`` of one joint; ``None`` where absent.
+
+    A joint is absent if its name is missing or its position/velocity array is too short
+    (JointState allows empty arrays for unknown fields).
+    """
+    t_s = stamp_to_s(msg.header.stamp)
+    try:
+        i = list(msg.name).index(joint)
+    except ValueError:
+        return t_s, None, None
+    pos = msg.position[i] if i < len(msg.position) else None
+    vel = msg.velocity[i] if i < len(msg.velocity) else None
+    return t_s, pos, vel
+
+
+def float64(value: float) -> Float64:
+    """``std_msgs/Float64``."""
+    return Float64(data=float(value))
+
+
+def battery_state(t_s: float, *, voltage_v: float, soc_frac: float, capacitance_f: float | None,
+                  v_max_v: float, charging: bool, output_enabled: bool,
+                  charge_ah: float | None = None, capacity_ah: float | None = None,
+                  frame_id: str = 'bottom_block') -> BatteryState:
+    """
+    ``sensor_msgs/BatteryState`` for the sensor node's storage.
+
+    For a supercapacitor pass ``capacitance_f`` (charge = C·V); for a cell pass ``charge_ah``
+    and ``capacity_ah`` directly.
+    """
+    msg = BatteryState()
+    msg.header.stamp = time_from_s(t_s)
+    msg.header.frame_id = frame_id
+    msg.voltage = float(voltage_v)
+    msg.temperature = math.nan
+    msg.current = math.nan
+    if capacitance_f is not None:
+        charge_ah = capacitance_f * voltage_v / 3600.0
+        capacity_ah = capacitance_f * v_max_v / 3600.0
+    msg.charge = float(charge_ah) if charge_ah is not None else math.nan
+    msg.capacity = float(capacity_ah) if capacity_ah is not None else math.nan
+    msg.design_capacity = msg.capacity
+    msg.percentage = float(min(max(soc_frac, 0.0), 1.0))
+    if charging:
+        msg.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_CHARGING
+    elif output_enabled:
+        msg.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_DISCHARGING
+    else:
+        msg.power_supply_status = BatteryState.POWER_SUPPLY_STATUS_NOT_CHARGING
+    msg.power_supply_health = BatteryState.POWER_SUPPLY_HEALTH_GOOD
+    msg.power_supply_technology = BatteryState.POWER_SUPPLY_TECHNOLOGY_UNKNOWN
+    msg.present = True
+    return msg
+
+
+def hook_imu(t_s: float, accel_up_m_per_s2: float, frame_id: str = 'bottom_block') -> Imu:
+    """``sensor_msgs/Imu`` carrying only the hook's vertical acceleration [m/s², +z up]."""
+    msg = Imu()
+    msg.header.stamp = time_from_s(t_s)
+    msg.header.frame_id = frame_id
+    msg.orientation_covariance[0] = -1.0
+    msg.angular_velocity_covariance[0] = -1.0
+    msg.linear_acceleration.z = float(accel_up_m_per_s2)
+    return msg
+
+
+def diagnostic_array(t_s: float, statuses: Sequence[Mapping[str, Any]]) -> DiagnosticArray:
+    """
+    ``diagnostic_msgs/DiagnosticArray`` from dicts with keys ``name``, ``level``
+    (0 OK, 1 WARN, 2 ERROR), ``message`` and ``values`` (a mapping rendered as strings).
+    """
+    arr = DiagnosticArray()
+    arr.header.stamp = time_from_s(t_s)
+    for s in statuses:
+        st = DiagnosticStatus()
+        st.name = s['name']
+        st.level = bytes([int(s.get('level', 0))])
+        st.message = s.get('message', '')
+        st.hardware_id = s.get('hardware_id', 'crane_ehs')
+        st.values = [KeyValue(key=str(k), value=_fmt(v)) for k, v in s.get('values', {}).items()]
+        arr.status.append(st)
+    return arr
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return f'{v:.6g}'
+    return str(v)

@@ -1,0 +1,90 @@
+"""
+Declare a node's ROS parameters from a :class:`crane_ehs.core.params.Params` dataclass.
+
+One call declares every field (nested groups become dotted names) with a descriptor carrying
+the description, the unit and the allowed range, so ``ros2 param describe`` is useful; then the
+values (defaults, ``--params-file`` or ``parameter_overrides``) are read back into the frozen
+dataclass, whose validation names the parameter, the value and the range on failure.
+"""
+
+from __future__ import annotations
+
+import math
+import typing
+from typing import Any
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.node import Node
+
+from crane_ehs.core.params import Params, describe
+
+__all__ = ['ConfigError', 'declare_params', 'descriptor_for']
+
+
+class ConfigError(ValueError):
+    """A node's configuration is invalid; the message names parameter, value and range."""
+
+
+def descriptor_for(row: dict[str, Any], *, read_only: bool) -> ParameterDescriptor:
+    """Build a ParameterDescriptor from one :func:`describe` row."""
+    unit = row['unit']
+    text = row['description'] + (f' [{unit}]' if unit and unit not in ('', 'enum') else '')
+    d = ParameterDescriptor(description=text, read_only=read_only)
+    d.additional_constraints = f'allowed: {row["range"]}'
+    tp = row['type']
+    elem = typing.get_args(tp)[0] if typing.get_origin(tp) is tuple else tp
+    lo, hi = row['low'], row['high']
+    if lo is not None and hi is not None and math.isfinite(lo) and math.isfinite(hi):
+        if elem is float and typing.get_origin(tp) is not tuple:
+            d.floating_point_range = [FloatingPointRange(from_value=float(lo),
+                                                         to_value=float(hi), step=0.0)]
+        elif elem is int:
+            d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=0)]
+    return d
+
+
+def _ros_default(value: Any) -> Any:
+    if isinstance(value, tuple):
+        return list(value)
+    return value
+
+
+def declare_params(node: Node, prefix: str, cls: type[Params], *,
+                   read_only: bool = True) -> Params:
+    """
+    Declare all parameters of ``cls`` under ``prefix`` and return the validated dataclass.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        The node declaring them.
+    prefix : str
+        Group name, e.g. ``'model'`` gives ``model.motor.m_k_n_m``; ``''`` for none.
+    cls : type of Params
+        The dataclass; its defaults are the parameters' defaults.
+    read_only : bool
+        Model parameters are fixed for a run (changing a crane's mass mid-lift is not a
+        reconfiguration); set False for ones the node re-reads.
+
+    Raises
+    ------
+    ConfigError
+        If a supplied value is of the wrong type or out of range.
+    """
+    rows = describe(cls)
+    defaults = cls().to_flat()
+    full = (prefix + '.') if prefix else ''
+    values: dict[str, Any] = {}
+    for row in rows:
+        name = full + row['name']
+        try:
+            p = node.declare_parameter(name, _ros_default(defaults[row['name']]),
+                                       descriptor_for(row, read_only=read_only))
+        except Exception as exc:  # rclpy raises several exception types for bad overrides
+            msg = f'parameter {name}: {exc} (allowed: {row["range"]} {row["unit"]})'
+            raise ConfigError(msg) from None
+        values[row['name']] = p.value
+    try:
+        return cls.from_dict(values, where=prefix)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None

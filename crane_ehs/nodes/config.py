@@ -1,0 +1,80 @@
+"""
+Node-level parameters (topics, rates, pacing, input admission) as documented dataclasses.
+
+The physics parameters live with their cores (``crane_ehs.core.*``); these are the knobs of
+the ROS shells. Both are declared as ROS parameters through :func:`declare_params`, and the
+README's node tables are generated from them (``test/test_readme.py`` checks they match).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from crane_ehs.core.params import Params, param
+
+__all__ = ['EhsNodeConfig', 'HoistNodeConfig', 'SensorNodeConfig']
+
+
+@dataclasses.dataclass(frozen=True)
+class HoistNodeConfig(Params):
+    """Parameters of ``hoist_node`` besides the model (``model.*``)."""
+
+    scenario_file: str = param(
+        '', 'path', 'operating-cycle scenario YAML; empty = the installed '
+        'config/scenarios/operating_cycle.yaml')
+    publish_rate_hz: float = param(
+        1000.0, 'Hz', 'joint_states rate in sim time', low=1.0, high=20000.0)
+    block_size: int = param(
+        20, '', 'samples integrated per call of the model (latency vs call overhead)',
+        low=1, high=10000)
+    real_time_factor: float = param(
+        1.0, '', 'sim seconds per wall second when paced by the timer; 0 = run as fast as '
+        'the driver steps it (crane-ehs simulate)', low=0.0, high=1000.0)
+    duration_s: float = param(
+        0.0, 's', 'stop publishing after this much sim time; 0 = until the scenario ends',
+        low=0.0)
+    clock_every_n: int = param(
+        1, '', 'publish /clock every n joint_states samples', low=1, high=10000)
+    diagnostics_period_s: float = param(
+        1.0, 's', '/diagnostics period in sim time', low=0.001)
+
+
+@dataclasses.dataclass(frozen=True)
+class EhsNodeConfig(Params):
+    """Parameters of ``ehs_node`` besides the harvester (``harvester.*``)."""
+
+    joint_states_topic: str = param(
+        'joint_states', 'topic', 'sensor_msgs/JointState input (relative: node namespace)')
+    joint_name: str = param(
+        'bottom_block_sheave', 'name', 'joint whose position [rad] and velocity [rad/s] are '
+        'the bottom-sheave angle and rate driving the harvester')
+    angle_scale: float = param(
+        1.0, '', 'sheave angle [rad] = angle_scale * position + angle_offset_rad (encoder '
+        'units or direction); rate is scaled alike')
+    angle_offset_rad: float = param(0.0, 'rad', 'see angle_scale')
+    max_gap_s: float = param(
+        0.1, 's', 'longer gaps between samples are not integrated: the harvester resyncs',
+        low=0.0, low_open=True)
+    queue_depth: int = param(
+        1000, '', 'RELIABLE KEEP_LAST depth of the input subscription', low=1, high=100000)
+    diagnostics_period_s: float = param(
+        1.0, 's', '/diagnostics period in sim (stamp) time', low=0.001)
+
+
+@dataclasses.dataclass(frozen=True)
+class SensorNodeConfig(Params):
+    """Parameters of ``sensor_node`` besides the energy-budget model (``node.*``)."""
+
+    energy_topic: str = param(
+        'ehs/energy', 'topic', 'std_msgs/Float64 cumulative harvested energy [J]')
+    joint_states_topic: str = param(
+        'joint_states', 'topic', 'sensor_msgs/JointState: time base (stamps) and what the '
+        'sensor measures')
+    hook_joint: str = param(
+        'bottom_block', 'name', 'joint whose acceleration the sensor measures (m, m/s)')
+    battery_period_s: float = param(
+        1.0, 's', 'sensor_node/battery period in sim time', low=0.001)
+    queue_depth: int = param(
+        1000, '', 'RELIABLE KEEP_LAST depth of the input subscriptions', low=1, high=100000)
+    diagnostics_period_s: float = param(
+        1.0, 's', '/diagnostics period in sim time', low=0.001)

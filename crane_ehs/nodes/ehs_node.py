@@ -1,0 +1,104 @@
+"""
+``ehs_node``: the pulley-driven piezoelectric harvester (M-EHS) fed by a JointState stream.
+
+Subscribes
+----------
+``joint_states`` (sensor_msgs/JointState, RELIABLE, depth ``queue_depth``)
+    Topic and joint are parameters, so a real crane's encoder stream can drive it. The joint's
+    position and velocity, scaled by ``angle_scale`` / ``angle_offset_rad``, are the bottom
+    sheave's angle [rad] and rate [rad/s]; the header stamp is the sample time.
+
+Publishes
+---------
+``ehs/voltage`` (std_msgs/Float64) piezo voltage [V]
+``ehs/power`` (std_msgs/Float64) power into the load resistance u²/R_Z [W]
+``ehs/energy`` (std_msgs/Float64) cumulative harvested energy [J]
+``/diagnostics`` accepted / rejected sample counts by cause, resyncs, harvester state.
+
+Bad samples — NaN or infinite values, stamps that repeat or go back, a missing joint — are
+rejected, logged (throttled) and counted; no output is published for them, so they never turn
+into NaN outputs. After a gap longer than ``max_gap_s`` the harvester resynchronises: the gap is
+not integrated, the beam state is kept.
+"""
+
+from __future__ import annotations
+
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+
+from crane_ehs import conversions
+from crane_ehs.core.ehs import EhsParams, HarvesterStream
+from crane_ehs.core.ingest import SampleGate, Verdict
+from crane_ehs.nodes._params import declare_params
+from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
+from crane_ehs.nodes.config import EhsNodeConfig
+
+__all__ = ['EhsNode', 'main']
+
+
+class EhsNode(Node):
+    """Thin shell over :class:`crane_ehs.core.ehs.HarvesterStream`."""
+
+    def __init__(self, node_name: str = 'ehs_node', **kwargs):
+        super().__init__(node_name, **kwargs)
+        self.config: EhsNodeConfig = declare_params(self, '', EhsNodeConfig)
+        self.harvester_params: EhsParams = declare_params(self, 'harvester', EhsParams)
+        self.harvester = HarvesterStream(self.harvester_params)
+        self.gate = SampleGate(max_gap_s=self.config.max_gap_s)
+        qos = coupling_qos(self.config.queue_depth)
+        self._pub_u = self.create_publisher(Float64, 'ehs/voltage', qos)
+        self._pub_p = self.create_publisher(Float64, 'ehs/power', qos)
+        self._pub_e = self.create_publisher(Float64, 'ehs/energy', qos)
+        self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
+        self.create_subscription(JointState, self.config.joint_states_topic, self.on_joint_state,
+                                 qos)
+        self._scale = self.config.angle_scale
+        self._offset = self.config.angle_offset_rad
+        self._joint = self.config.joint_name
+
+    def on_joint_state(self, msg: JointState) -> None:
+        """Admit one sample, advance the harvester to it, publish the outputs."""
+        t_s, pos, vel = conversions.joint_sample(msg, self._joint)
+        verdict = self.gate.admit(t_s, pos, vel)
+        if verdict is Verdict.RESYNC:
+            self.get_logger().warning(
+                f'gap before t = {t_s:.6f} s exceeds max_gap_s = {self.config.max_gap_s} s: '
+                'resynchronising', throttle_duration_sec=5.0)
+            self.harvester.resync()
+        elif verdict is not Verdict.ACCEPT:
+            self.get_logger().warning(
+                f'{verdict.value.replace("_", " ")} (joint {self._joint!r}, t = {t_s:.6f} s); '
+                f'{self.gate.rejected} rejected so far', throttle_duration_sec=5.0)
+            return
+        h = self.harvester
+        h.push(t_s, self._scale * pos + self._offset, self._scale * vel)
+        self._pub_u.publish(Float64(data=h.voltage_v))
+        self._pub_p.publish(Float64(data=h.power_w))
+        self._pub_e.publish(Float64(data=h.energy_j))
+        self._diag.tick(t_s)
+
+    def _status(self) -> dict:
+        h = self.harvester
+        return {
+            'name': f'{self.get_name()}: harvester',
+            'level': 1 if self.gate.rejected else 0,
+            'message': (f'{self.gate.rejected} samples rejected' if self.gate.rejected
+                        else 'ok'),
+            'values': {
+                **self.gate.counts,
+                'sim_time_s': h.t_s,
+                'voltage_v': h.voltage_v,
+                'energy_j': h.energy_j,
+                'beam_x_m': h.x_m,
+            },
+        }
+
+
+def main(args: list[str] | None = None) -> int:
+    """``ros2 run crane_ehs ehs_node``."""
+    return run_node(EhsNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

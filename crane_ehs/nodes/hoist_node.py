@@ -1,0 +1,133 @@
+"""
+``hoist_node``: the hoisting mechanism (motor, drive train, ropes, girder, load, bottom block)
+run through an operating cycle, published as ``joint_states`` and ``/clock``.
+
+Publishes
+---------
+``/clock`` (rosgraph_msgs/Clock)
+    Sim time; this node owns it.
+``joint_states`` (sensor_msgs/JointState, RELIABLE, depth 1000)
+    Every hoist degree of freedom as a named joint at ``publish_rate_hz`` of sim time, stamped
+    with sim time (units in :mod:`crane_ehs.conversions`).
+``/diagnostics`` (diagnostic_msgs/DiagnosticArray)
+    Sim time, scenario phase, real-time factor achieved, energy-ledger residual.
+
+Pacing: with ``real_time_factor`` > 0 a wall timer keeps sim time at ``real_time_factor`` ×
+wall time; with 0 the node publishes only when :meth:`HoistNode.step` is called (the in-process
+``crane-ehs simulate`` driver does that as fast as the consumers keep up).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from crane_ehs import conversions
+from crane_ehs.core.cycle import Scenario
+from crane_ehs.core.hoist import HoistParams, HoistSimulator, JOINT_NAMES
+from crane_ehs.nodes._params import ConfigError, declare_params
+from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
+from crane_ehs.nodes.config import HoistNodeConfig
+
+__all__ = ['HoistNode', 'main']
+
+
+def load_scenario(path: str) -> Scenario:
+    """The scenario file given, or the installed default operating cycle."""
+    from crane_ehs.resources import config_file
+
+    try:
+        return Scenario.from_yaml(path or config_file('scenarios/operating_cycle.yaml'))
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f'scenario_file = {path!r}: {exc}') from None
+
+
+class HoistNode(Node):
+    """Thin shell over :class:`crane_ehs.core.hoist.HoistSimulator`."""
+
+    def __init__(self, node_name: str = 'hoist_node', **kwargs):
+        super().__init__(node_name, **kwargs)
+        self.config: HoistNodeConfig = declare_params(self, '', HoistNodeConfig)
+        self.model_params: HoistParams = declare_params(self, 'model', HoistParams)
+        self.scenario = load_scenario(self.config.scenario_file)
+        self.sim = HoistSimulator(self.model_params, self.scenario)
+        self.dt_s = 1.0 / self.config.publish_rate_hz
+        self.end_s = (self.config.duration_s if self.config.duration_s > 0
+                      else self.scenario.duration_s)
+        self.published = 0
+        self._names = list(JOINT_NAMES)
+        self._pub_js = self.create_publisher(JointState, 'joint_states', coupling_qos())
+        self._pub_clock = self.create_publisher(Clock, '/clock', 10)
+        self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
+        self._wall0: float | None = None
+        self._wall_used = 0.0
+        if self.config.real_time_factor > 0:
+            self.create_timer(min(0.01, self.config.block_size * self.dt_s), self._on_timer)
+
+    @property
+    def done(self) -> bool:
+        """True once the configured duration (or the scenario) has been published."""
+        return self.sim.t_s >= self.end_s - 0.5 * self.dt_s
+
+    def step(self, n_samples: int | None = None) -> int:
+        """Integrate and publish up to ``n_samples`` (default ``block_size``); return count."""
+        n = self.config.block_size if n_samples is None else n_samples
+        n = min(n, int(round((self.end_s - self.sim.t_s) / self.dt_s)))
+        if n <= 0:
+            return 0
+        w0 = time.perf_counter()
+        s = self.sim.advance(n, self.dt_s)
+        every = self.config.clock_every_n
+        pos, vel, eff = s.joint_position, s.joint_velocity, s.joint_effort
+        for i in range(n):
+            t = float(s.t_s[i])
+            if self.published % every == 0:
+                self._pub_clock.publish(conversions.clock(t))
+            self.published += 1
+            self._pub_js.publish(
+                conversions.joint_state(t, self._names, pos[i], vel[i], eff[i]))
+        self._wall_used += time.perf_counter() - w0
+        self._diag.tick(float(s.t_s[-1]))
+        return n
+
+    def _on_timer(self) -> None:
+        now = time.monotonic()
+        if self._wall0 is None:
+            self._wall0 = now
+        target_s = (now - self._wall0) * self.config.real_time_factor
+        while not self.done and self.sim.t_s + self.dt_s <= target_s + 1e-12:
+            want = int(math.floor((target_s - self.sim.t_s) / self.dt_s + 1e-9))
+            self.step(max(1, min(want, self.config.block_size)))
+
+    def _status(self) -> dict:
+        ledger = self.sim.energy_ledger()
+        work = abs(ledger.get('motor_work_j', 0.0))
+        resid = ledger.get('residual_j', math.nan)
+        rtf = self.sim.t_s / self._wall_used if self._wall_used > 0 else math.nan
+        finite = bool(np.isfinite(resid))
+        return {
+            'name': f'{self.get_name()}: hoist model',
+            'level': 0 if finite else 2,
+            'message': 'running' if not self.done else 'scenario complete',
+            'values': {
+                'sim_time_s': self.sim.t_s,
+                'phase': self.sim.phase,
+                'samples_published': self.published,
+                'model_real_time_factor': rtf,
+                'energy_residual_frac': resid / work if work > 0 else 0.0,
+            },
+        }
+
+
+def main(args: list[str] | None = None) -> int:
+    """``ros2 run crane_ehs hoist_node``."""
+    return run_node(HoistNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

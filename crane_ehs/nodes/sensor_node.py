@@ -1,0 +1,135 @@
+"""
+``sensor_node``: the wireless sensor on the bottom block, living on the harvested energy.
+
+Subscribes
+----------
+``ehs/energy`` (std_msgs/Float64, RELIABLE) cumulative harvested energy [J]; its increments
+    are fed to the energy-budget model.
+``joint_states`` (sensor_msgs/JointState, RELIABLE) the time base (header stamps, sim time) and
+    what the sensor measures: the hook (``hook_joint``) velocity, differentiated to acceleration.
+
+Publishes
+---------
+``sensor_node/battery`` (sensor_msgs/BatteryState) storage voltage, charge, percentage,
+    charging status, every ``battery_period_s`` of sim time.
+``sensor_node/hook_acceleration`` (sensor_msgs/Imu) one message per measurement the model
+    completed — only when the node had the energy to make it.
+``/diagnostics`` measurements made and missed, output state, energy account.
+
+Time: energy increments are applied when the next stamped joint sample advances time, so the
+budget sees every joule exactly once whatever the arrival order of the two streams.
+"""
+
+from __future__ import annotations
+
+import math
+
+from rclpy.node import Node
+from sensor_msgs.msg import BatteryState, Imu, JointState
+from std_msgs.msg import Float64
+
+from crane_ehs import conversions
+from crane_ehs.core.budget import SensorNodeBudget, SensorNodeParams
+from crane_ehs.nodes._params import declare_params
+from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
+from crane_ehs.nodes.config import SensorNodeConfig
+
+__all__ = ['SensorNode', 'main']
+
+
+class SensorNode(Node):
+    """Thin shell over :class:`crane_ehs.core.budget.SensorNodeBudget`."""
+
+    def __init__(self, node_name: str = 'sensor_node', **kwargs):
+        super().__init__(node_name, **kwargs)
+        self.config: SensorNodeConfig = declare_params(self, '', SensorNodeConfig)
+        self.node_params: SensorNodeParams = declare_params(self, 'node', SensorNodeParams)
+        self.budget = SensorNodeBudget(self.node_params)
+        qos = coupling_qos(self.config.queue_depth)
+        self._pub_batt = self.create_publisher(BatteryState, 'sensor_node/battery', 10)
+        self._pub_meas = self.create_publisher(Imu, 'sensor_node/hook_acceleration', qos)
+        self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
+        self.create_subscription(Float64, self.config.energy_topic, self.on_energy, qos)
+        self.create_subscription(JointState, self.config.joint_states_topic, self.on_joint_state,
+                                 qos)
+        self.energy_seen_j = 0.0      # last cumulative value received
+        self.pending_j = 0.0          # received but not yet applied
+        self.rejected = 0
+        self.t_s: float | None = None
+        self._hook_v: float | None = None
+        self._hook_a = 0.0
+        self._next_batt_s: float | None = None
+
+    def on_energy(self, msg: Float64) -> None:
+        """Accumulate the harvested-energy increment (a decrease means the source restarted)."""
+        e = msg.data
+        if not math.isfinite(e) or e < 0.0:
+            self.rejected += 1
+            self.get_logger().warning(f'rejected energy sample {e!r}',
+                                      throttle_duration_sec=5.0)
+            return
+        self.pending_j += e - self.energy_seen_j if e >= self.energy_seen_j else e
+        self.energy_seen_j = e
+
+    def on_joint_state(self, msg: JointState) -> None:
+        """Advance the budget to this stamp; publish measurements it completed."""
+        t_s, _, vel = conversions.joint_sample(msg, self.config.hook_joint)
+        if not math.isfinite(t_s):
+            return
+        if self.t_s is None:
+            self.t_s = t_s
+            self._next_batt_s = t_s
+        dt = t_s - self.t_s
+        if dt <= 0.0:
+            return
+        if vel is not None and math.isfinite(vel):
+            if self._hook_v is not None:
+                self._hook_a = (vel - self._hook_v) / dt
+            self._hook_v = vel
+        done = self.budget.step(dt, self.pending_j / dt)
+        self.pending_j = 0.0
+        self.t_s = t_s
+        for _ in range(done):
+            self._pub_meas.publish(conversions.hook_imu(t_s, self._hook_a))
+        if t_s >= self._next_batt_s:
+            self.publish_battery()
+            self._next_batt_s = t_s + self.config.battery_period_s
+        self._diag.tick(t_s)
+
+    def publish_battery(self) -> None:
+        """Publish the storage state now."""
+        b = self.budget
+        st = self.node_params.storage
+        cap = getattr(st, 'capacitance_f', None) if getattr(st, 'kind', 'supercap') == \
+            'supercap' else None
+        self._pub_batt.publish(conversions.battery_state(
+            self.t_s or 0.0, voltage_v=b.storage_voltage_v, soc_frac=b.soc_frac,
+            capacitance_f=cap, v_max_v=self.node_params.pmic.v_ov_v, charging=b.charging,
+            output_enabled=b.output_enabled))
+
+    def _status(self) -> dict:
+        b = self.budget
+        led = b.ledger()
+        return {
+            'name': f'{self.get_name()}: energy budget',
+            'level': 0 if b.output_enabled else 1,
+            'message': 'powered' if b.output_enabled else 'output disabled (low storage)',
+            'values': {
+                'sim_time_s': b.t_s,
+                'storage_voltage_v': b.storage_voltage_v,
+                'load_state': b.load_state,
+                'measurements_done': b.measurements_done,
+                'measurements_missed': b.measurements_missed,
+                'rejected_energy_samples': self.rejected,
+                **{k: v for k, v in led.items()},
+            },
+        }
+
+
+def main(args: list[str] | None = None) -> int:
+    """``ros2 run crane_ehs sensor_node``."""
+    return run_node(SensorNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,214 @@
+"""
+A launch-free pytest harness for crane_ehs nodes, and for users testing their own nodes
+against ours.
+
+Everything runs in the test process: a private :class:`rclpy.context.Context` per test on an
+isolated DDS domain, nodes built with parameter overrides or the real YAML, one executor for a
+small graph, and waits that poll a predicate until a deadline — never a bare ``sleep``.
+
+Use it from a ``conftest.py``::
+
+    pytest_plugins = ['crane_ehs.testing']
+
+which provides the fixtures :func:`ros_context` and :func:`graph`. Or use the helpers directly::
+
+    from crane_ehs.testing import Graph, isolated_domain_id
+    with Graph(domain_id=isolated_domain_id()) as g:
+        hoist = g.add(HoistNode, params={'publish_rate_hz': 1000.0})
+        probe = g.probe('/crane/joint_states', JointState)
+        assert g.spin_until(lambda: len(probe.messages) >= 10, timeout_s=10.0)
+
+DDS isolation: set ``ROS_DOMAIN_ID`` per run (``scripts/run-tests`` does) and
+``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``; :func:`isolated_domain_id` derives a domain from the
+process id when ``ROS_DOMAIN_ID`` is unset.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+from typing import Any, Callable, Iterable, TypeVar
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
+
+__all__ = ['Graph', 'Probe', 'config_path', 'isolated_domain_id', 'make_node', 'wait_for']
+
+N = TypeVar('N', bound=Node)
+
+
+def isolated_domain_id() -> int:
+    """
+    DDS domain for this test run: ``ROS_DOMAIN_ID`` if set, else one derived from the pid.
+
+    Domains 0–101 and 215–232 are valid for Fast DDS on Linux without port clashes; the
+    derived value stays in 110–209.
+    """
+    env = os.environ.get('ROS_DOMAIN_ID')
+    if env:
+        return int(env)
+    return 110 + os.getpid() % 100
+
+
+def config_path(name: str = 'crane.yaml') -> Path:
+    """Path of a file in the package's ``config/`` (source tree or installed share)."""
+    from crane_ehs.resources import config_file
+
+    return config_file(name)
+
+
+def make_node(cls: type[N], *, context: Context, params: dict[str, Any] | None = None,
+              params_file: str | Path | None = None, namespace: str = '/crane',
+              name: str | None = None, **kwargs: Any) -> N:
+    """
+    Construct one of our nodes (or any node taking ``**kwargs`` for :class:`Node`).
+
+    Parameters
+    ----------
+    cls : type
+        Node class with ``__init__(self, **kwargs)`` forwarding to :class:`Node`.
+    context : Context
+        The private context.
+    params : dict, optional
+        Parameter overrides by (dotted) name; Python floats for doubles.
+    params_file : path, optional
+        A ROS 2 parameter YAML, applied as ``--ros-args --params-file`` would be.
+    namespace, name : str
+        Node namespace (default ``/crane``) and an optional name override.
+    """
+    cli: list[str] = []
+    if params_file is not None:
+        cli = ['--ros-args', '--params-file', str(params_file)]
+    overrides = [Parameter(k, value=v) for k, v in (params or {}).items()]
+    if name is not None:
+        kwargs['node_name'] = name
+    return cls(context=context, namespace=namespace, cli_args=cli or None,
+               parameter_overrides=overrides or None, use_global_arguments=False, **kwargs)
+
+
+def wait_for(predicate: Callable[[], bool], spin_once: Callable[[float], None], *,
+             timeout_s: float = 10.0, poll_s: float = 0.01) -> bool:
+    """Spin until ``predicate()`` is true or ``timeout_s`` of wall time passes; return it."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        if predicate():
+            return True
+        remaining = deadline - time.monotonic()
+        if remaining <= 0:
+            return bool(predicate())
+        spin_once(min(poll_s, remaining))
+
+
+class Probe:
+    """A subscription that keeps every message it receives (in arrival order)."""
+
+    def __init__(self, node: Node, topic: str, msg_type: Any, qos: QoSProfile | int = 1000):
+        self.messages: list[Any] = []
+        self.subscription = node.create_subscription(msg_type, topic, self.messages.append, qos)
+
+
+class Graph:
+    """
+    A private context, an executor and the nodes spinning on it.
+
+    Parameters
+    ----------
+    domain_id : int, optional
+        DDS domain; default :func:`isolated_domain_id`.
+    executor : type, optional
+        Executor class; default :class:`SingleThreadedExecutor`.
+    """
+
+    def __init__(self, *, domain_id: int | None = None, executor: type | None = None):
+        self.context = Context()
+        rclpy.init(context=self.context,
+                   domain_id=isolated_domain_id() if domain_id is None else domain_id)
+        self.executor = (executor or SingleThreadedExecutor)(context=self.context)
+        self.nodes: list[Node] = []
+        self._probe_node: Node | None = None
+
+    def add(self, cls: type[N], **kwargs: Any) -> N:
+        """Build a node with :func:`make_node` on this graph's context and add it."""
+        node = make_node(cls, context=self.context, **kwargs)
+        return self.add_node(node)
+
+    def add_node(self, node: N) -> N:
+        """Add an already built node to the executor."""
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def probe(self, topic: str, msg_type: Any, qos: QoSProfile | int = 1000) -> Probe:
+        """Subscribe a recording probe (on a helper node of the graph) to ``topic``."""
+        if self._probe_node is None:
+            self._probe_node = self.add_node(
+                Node('test_probe', context=self.context, use_global_arguments=False))
+        return Probe(self._probe_node, topic, msg_type, qos)
+
+    def spin_once(self, timeout_s: float = 0.01) -> None:
+        """Execute at most one ready callback, waiting up to ``timeout_s``."""
+        self.executor.spin_once(timeout_sec=timeout_s)
+
+    def spin_until(self, predicate: Callable[[], bool], *, timeout_s: float = 10.0) -> bool:
+        """Spin until the predicate holds or the deadline passes (wall time)."""
+        return wait_for(predicate, self.spin_once, timeout_s=timeout_s)
+
+    def wait_for_subscribers(self, publisher: Any, count: int = 1, *,
+                             timeout_s: float = 10.0) -> bool:
+        """Spin until ``publisher`` has matched at least ``count`` subscriptions."""
+        return self.spin_until(lambda: publisher.get_subscription_count() >= count,
+                               timeout_s=timeout_s)
+
+    def close(self) -> None:
+        """Destroy all nodes and shut the context down (idempotent)."""
+        for node in reversed(self.nodes):
+            try:
+                self.executor.remove_node(node)
+            except Exception:  # noqa: BLE001 - teardown must continue
+                pass
+            node.destroy_node()
+        self.nodes.clear()
+        self.executor.shutdown(timeout_sec=1.0)
+        self.context.try_shutdown()
+
+    def __enter__(self) -> Graph:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _fixtures() -> Iterable[Any]:
+    import pytest
+
+    @pytest.fixture
+    def ros_context():
+        """A private, initialised rclpy Context on an isolated domain (shut down after)."""
+        ctx = Context()
+        rclpy.init(context=ctx, domain_id=isolated_domain_id())
+        try:
+            yield ctx
+        finally:
+            ctx.try_shutdown()
+
+    @pytest.fixture
+    def graph():
+        """A :class:`Graph` (private context + executor), closed after the test."""
+        g = Graph()
+        try:
+            yield g
+        finally:
+            g.close()
+
+    return ros_context, graph
+
+
+try:  # expose the fixtures when this module is loaded as a pytest plugin
+    ros_context, graph = _fixtures()
+except ImportError:  # pytest absent: the helpers above still work
+    pass
