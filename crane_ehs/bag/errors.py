@@ -1,0 +1,16 @@
+"""The one exception type of :mod:`crane_ehs.bag`: every problem with a bag on disk."""
+
+from __future__ import annotations
+
+__all__ = ['BagError']
+
+
+class BagError(ValueError):
+    """
+    A bag cannot be written or read as asked.
+
+    The message always starts with the path concerned (``BagError: <path>: ...``), so that a
+    truncated, corrupt or mis-named file is reported in one line rather than as a traceback from
+    deep inside the MCAP library. Subclassing :class:`ValueError` lets the ``crane-ehs`` command
+    print it as a one-line input error.
+    """

@@ -1,0 +1,502 @@
+"""
+:class:`BagReader`: read a rosbag2 MCAP bag (directory or bare ``.mcap``) back into messages.
+
+A finished file is read through its summary (chunk indexes, Statistics): opening is cheap and
+:meth:`BagReader.messages` seeks only the chunks that match the topic and time filters, in
+log-time order. An unfinished file -- the recording was killed, so there is no summary or footer
+-- is read in streaming mode: records are read from the start up to the truncation, the
+complete chunks are kept, the torn last chunk is dropped, :attr:`BagReader.truncated` is set and
+a :class:`BagWarning` says how much was recovered. A file that is not MCAP, or whose chunks fail
+their CRC or decompression, raises :class:`~crane_ehs.bag.BagError` naming the file and what is
+wrong.
+
+For a bag directory, ``metadata.yaml`` supplies ``custom_data`` and the file list; when it is
+missing (a bag copied without it) the file list is every ``*.mcap`` in the directory and
+``custom_data`` comes from the MCAP ``rosbag2`` record. Counts and times always come from the
+MCAP data itself.
+
+Messages are deserialized with ``rclpy.serialization.deserialize_message`` into the installed
+message classes when the type's Python package imports, and otherwise with
+``mcap-ros2-support``'s dynamic decoder from the schema stored in the file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import io
+import warnings
+from pathlib import Path
+from typing import Any, Callable, Iterable, Iterator
+
+import yaml
+
+from . import qos as _qos
+from .errors import BagError
+from .metadata import read_metadata
+
+__all__ = ['BagReader', 'BagWarning', 'TopicInfo']
+
+
+class BagWarning(UserWarning):
+    """A bag was readable only in part (an interrupted recording)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class TopicInfo:
+    """
+    One recorded topic.
+
+    Attributes
+    ----------
+    name : str
+        Topic name.
+    msg_type : str
+        ``pkg/msg/Type``.
+    message_count : int
+        Messages readable on the topic.
+    qos : list of dict
+        ``offered_qos_profiles`` in rosbag2's version-9 layout (:mod:`crane_ehs.bag.qos`).
+    type_hash : str
+        ``RIHS01_...`` ('' if the recording did not store one).
+    serialization_format : str
+        ``'cdr'`` for ROS 2 bags.
+    """
+
+    name: str
+    msg_type: str
+    message_count: int
+    qos: list
+    type_hash: str
+    serialization_format: str = 'cdr'
+
+
+class _Schema:
+    __slots__ = ('data', 'encoding', 'id', 'name')
+
+    def __init__(self, rec: Any) -> None:
+        self.id, self.name, self.encoding, self.data = rec.id, rec.name, rec.encoding, rec.data
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return f'{type(exc).__name__}: {text}' if text else type(exc).__name__
+
+
+class _McapFile:
+    """Index of one MCAP file: channels, schemas, counts, times, metadata, truncation."""
+
+    def __init__(self, path: Path) -> None:
+        from mcap.exceptions import InvalidMagic, McapError
+        from mcap.reader import SeekingReader
+
+        self.path = path
+        self.truncated = False
+        self.lost_bytes = 0
+        self.metadata: dict[str, dict[str, str]] = {}
+        try:
+            self._size = path.stat().st_size
+            self._f = open(path, 'rb')
+        except OSError as exc:
+            msg = f'{path}: cannot open: {exc.strerror or exc}'
+            raise BagError(msg) from None
+        try:
+            reader = SeekingReader(self._f, validate_crcs=True)
+        except (InvalidMagic, McapError, EOFError) as exc:
+            msg = f'{path}: not an MCAP file ({_describe(exc)})'
+            raise BagError(msg) from None
+        self.profile = ''
+        try:
+            header = reader.get_header()
+            self.profile = header.profile
+        except Exception as exc:  # noqa: BLE001 - any failure here means a broken header
+            msg = f'{path}: MCAP header unreadable ({_describe(exc)})'
+            raise BagError(msg) from None
+        summary = None
+        try:
+            summary = reader.get_summary()
+        except Exception:  # noqa: BLE001 - no valid footer: an unfinished file, scanned below
+            summary = None
+        if summary is not None and summary.statistics is not None and summary.chunk_indexes:
+            self._from_summary(reader, summary)
+        elif summary is not None and summary.statistics is not None \
+                and summary.statistics.message_count == 0:
+            self._from_summary(reader, summary)
+        else:
+            self._scan()
+
+    # -- finished files -------------------------------------------------------------------
+    def _from_summary(self, reader: Any, summary: Any) -> None:
+        self._reader = reader
+        self.schemas = {i: _Schema(s) for i, s in summary.schemas.items()}
+        self.channels = dict(summary.channels)
+        stats = summary.statistics
+        self.counts = {cid: int(stats.channel_message_counts.get(cid, 0))
+                       for cid in self.channels}
+        self.message_count = int(stats.message_count)
+        self.start_ns = int(stats.message_start_time) if self.message_count else None
+        self.end_ns = int(stats.message_end_time) if self.message_count else None
+        try:
+            for m in reader.iter_metadata():
+                self.metadata[m.name] = dict(m.metadata)
+        except Exception as exc:  # noqa: BLE001
+            msg = f'{self.path}: metadata record unreadable ({_describe(exc)})'
+            raise BagError(msg) from None
+
+    # -- unfinished files -----------------------------------------------------------------
+    def _records(self, on_truncation: Callable[[int], None]) -> Iterator[Any]:
+        """Stream records; stop cleanly at a truncation, raise BagError on corruption."""
+        from mcap.exceptions import EndOfFile
+        from mcap.records import Chunk
+        from mcap.stream_reader import StreamReader, breakup_chunk
+
+        self._f.seek(0)
+        # Chunks are broken up here, not by the reader, so that a torn chunk (EndOfFile while
+        # reading its bytes) is distinguished from a complete chunk with bad content.
+        stream = StreamReader(self._f, emit_chunks=True, validate_crcs=False,
+                              record_size_limit=self._size)
+        records = stream.records
+        offset = 0
+        while True:
+            try:
+                offset = self._f.tell()
+                rec = next(records)
+            except StopIteration:
+                return
+            except (EndOfFile, EOFError):
+                on_truncation(offset)
+                return
+            except Exception as exc:  # noqa: BLE001
+                if offset + 9 > self._size or _looks_torn(exc):
+                    on_truncation(offset)
+                    return
+                msg = f'{self.path}: corrupt record at byte {offset} ({_describe(exc)})'
+                raise BagError(msg) from None
+            if isinstance(rec, Chunk):
+                try:
+                    inner = breakup_chunk(rec, validate_crc=True)
+                except Exception as exc:  # noqa: BLE001
+                    msg = (f'{self.path}: chunk at byte {offset} is corrupt '
+                           f'({_describe(exc)})')
+                    raise BagError(msg) from None
+                yield from inner
+            else:
+                yield rec
+
+    def _scan(self) -> None:
+        from mcap.records import Channel, Message, Metadata, Schema
+
+        self._reader = None
+        self.schemas = {}
+        self.channels = {}
+        self.counts = {}
+        self.message_count = 0
+        self.start_ns = None
+        self.end_ns = None
+
+        def truncated(offset: int) -> None:
+            self.truncated = True
+            self.lost_bytes = self._size - offset
+
+        for rec in self._records(truncated):
+            if isinstance(rec, Message):
+                self.counts[rec.channel_id] = self.counts.get(rec.channel_id, 0) + 1
+                self.message_count += 1
+                t = rec.log_time
+                self.start_ns = t if self.start_ns is None else min(self.start_ns, t)
+                self.end_ns = t if self.end_ns is None else max(self.end_ns, t)
+            elif isinstance(rec, Schema):
+                self.schemas[rec.id] = _Schema(rec)
+            elif isinstance(rec, Channel):
+                self.channels[rec.id] = rec
+                self.counts.setdefault(rec.id, 0)
+            elif isinstance(rec, Metadata):
+                self.metadata[rec.name] = dict(rec.metadata)
+        if not self.truncated:
+            # Streamed to the end without a usable summary: a footer-less but whole file.
+            self.truncated = True
+            self.lost_bytes = 0
+
+    # -- messages -------------------------------------------------------------------------
+    def iter_raw(
+        self, channel_ids: set[int] | None, start_ns: int | None, end_ns: int | None
+    ) -> Iterator[tuple[int, int, int, bytes]]:
+        """Yield ``(channel_id, log_time, publish_time, data)``; ``end_ns`` inclusive."""
+        from mcap.records import Message
+
+        if self._reader is not None:
+            topics = None
+            if channel_ids is not None:
+                topics = [self.channels[c].topic for c in channel_ids if c in self.channels]
+                if not topics:
+                    return
+            try:
+                it = self._reader.iter_messages(
+                    topics=topics, start_time=start_ns,
+                    end_time=None if end_ns is None else end_ns + 1, log_time_order=True)
+                for _schema, channel, m in it:
+                    yield channel.id, m.log_time, m.publish_time, m.data
+            except BagError:
+                raise
+            except Exception as exc:  # noqa: BLE001
+                msg = f'{self.path}: reading messages failed, file is corrupt ({_describe(exc)})'
+                raise BagError(msg) from None
+            return
+        for rec in self._records(lambda offset: None):
+            if not isinstance(rec, Message):
+                continue
+            if channel_ids is not None and rec.channel_id not in channel_ids:
+                continue
+            if start_ns is not None and rec.log_time < start_ns:
+                continue
+            if end_ns is not None and rec.log_time > end_ns:
+                continue
+            yield rec.channel_id, rec.log_time, rec.publish_time, rec.data
+
+    def close(self) -> None:
+        self._f.close()
+
+
+def _looks_torn(exc: BaseException) -> bool:
+    # A record cut short can surface as a struct/decoding error rather than EndOfFile.
+    import struct
+
+    return isinstance(exc, (struct.error, io.UnsupportedOperation))
+
+
+class BagReader:
+    """
+    Read a rosbag2 bag directory or a bare MCAP file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A bag directory (with ``metadata.yaml`` and ``*.mcap``) or a ``.mcap`` file.
+
+    Attributes
+    ----------
+    topics : dict of str to TopicInfo
+        Recorded topics.
+    start_ns, end_ns : int or None
+        First and last log time [ns] (``None`` for an empty bag).
+    message_count : int
+        Readable messages.
+    custom_data : dict of str to str
+        rosbag2 ``custom_data``: how the recording was made.
+    metadata : dict of str to dict of str to str
+        MCAP metadata records by name (``rosbag2`` included).
+    ros_distro : str
+        ``ros_distro`` of the recording ('' if unknown).
+    truncated : bool
+        Whether a file was unfinished (interrupted recording); its complete chunks are read.
+    files : list of Path
+        The MCAP files, in order.
+
+    Raises
+    ------
+    BagError
+        If the path does not exist, holds no MCAP file, or a file is not MCAP.
+    """
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        if not self.path.exists():
+            msg = f'{self.path}: no such bag directory or file'
+            raise BagError(msg)
+        bag_meta = None
+        if self.path.is_dir():
+            bag_meta = read_metadata(self.path)
+            files: list[Path] = []
+            if bag_meta is not None:
+                files = [self.path / p for p in bag_meta.get('relative_file_paths') or []]
+                files = [f for f in files if f.exists()]
+            if not files:
+                files = sorted(self.path.glob('*.mcap'))
+            if not files:
+                msg = f'{self.path}: bag directory holds no .mcap file'
+                raise BagError(msg)
+        else:
+            files = [self.path]
+        self.files = files
+        self._files = [_McapFile(f) for f in files]
+        self.truncated = any(f.truncated for f in self._files)
+        for f in self._files:
+            if f.truncated:
+                warnings.warn(
+                    f'{f.path}: unfinished MCAP file (no summary/footer: the recording was '
+                    f'interrupted); read {f.message_count} message(s) from its complete chunks, '
+                    f'{f.lost_bytes} trailing byte(s) of an incomplete chunk were dropped',
+                    BagWarning, stacklevel=2)
+        self.metadata: dict[str, dict[str, str]] = {}
+        for f in self._files:
+            self.metadata.update(f.metadata)
+        serialized = self._serialized_metadata()
+        self.ros_distro = ''
+        self.custom_data: dict[str, str] = {}
+        source = bag_meta if bag_meta is not None else serialized
+        if source is not None:
+            self.custom_data = {str(k): str(v) for k, v in (source.get('custom_data') or {}).items()}
+            self.ros_distro = str(source.get('ros_distro') or '')
+        if not self.ros_distro:
+            self.ros_distro = self.metadata.get('rosbag2', {}).get('ROS_DISTRO', '')
+        self._build_topics(bag_meta or serialized)
+        starts = [f.start_ns for f in self._files if f.start_ns is not None]
+        ends = [f.end_ns for f in self._files if f.end_ns is not None]
+        self.start_ns = min(starts) if starts else None
+        self.end_ns = max(ends) if ends else None
+        self.message_count = sum(f.message_count for f in self._files)
+        self._decoders: dict[str, Callable[[bytes], Any]] = {}
+
+    def _serialized_metadata(self) -> dict | None:
+        text = self.metadata.get('rosbag2', {}).get('serialized_metadata')
+        if not text:
+            return None
+        try:
+            doc = yaml.safe_load(text)
+        except yaml.YAMLError:
+            return None
+        return doc if isinstance(doc, dict) else None
+
+    def _build_topics(self, bag_meta: dict | None) -> None:
+        meta_qos: dict[str, Any] = {}
+        for entry in (bag_meta or {}).get('topics_with_message_count') or []:
+            tm = entry.get('topic_metadata') or {}
+            if 'name' in tm:
+                meta_qos[tm['name']] = tm.get('offered_qos_profiles')
+        topics: dict[str, dict[str, Any]] = {}
+        self._channel_topic: list[dict[int, str]] = []
+        self._schema_of: dict[str, _Schema] = {}
+        for f in self._files:
+            by_id = {}
+            for cid, ch in f.channels.items():
+                schema = f.schemas.get(ch.schema_id)
+                msg_type = schema.name if schema is not None else ''
+                by_id[cid] = ch.topic
+                t = topics.get(ch.topic)
+                if t is None:
+                    raw_qos = ch.metadata.get('offered_qos_profiles', meta_qos.get(ch.topic))
+                    try:
+                        profiles = _qos.profiles_from_yaml(raw_qos)
+                    except (ValueError, KeyError, TypeError, yaml.YAMLError):
+                        profiles = []
+                    t = topics[ch.topic] = {
+                        'name': ch.topic, 'msg_type': msg_type, 'message_count': 0,
+                        'qos': profiles, 'type_hash': ch.metadata.get('topic_type_hash', ''),
+                        'serialization_format': ch.message_encoding,
+                    }
+                    if schema is not None:
+                        self._schema_of[ch.topic] = schema
+                t['message_count'] += f.counts.get(cid, 0)
+            self._channel_topic.append(by_id)
+        self.topics = {k: TopicInfo(**v) for k, v in topics.items()}
+
+    @property
+    def duration_ns(self) -> int:
+        """``end_ns - start_ns`` (0 for an empty bag)."""
+        if self.start_ns is None or self.end_ns is None:
+            return 0
+        return self.end_ns - self.start_ns
+
+    # -- messages -------------------------------------------------------------------------
+    def messages(
+        self,
+        topics: Iterable[str] | str | None = None,
+        start_ns: int | None = None,
+        end_ns: int | None = None,
+        *,
+        raw: bool = False,
+    ) -> Iterator[tuple[str, int, Any]]:
+        """
+        Iterate messages in log-time order (per file; files in order).
+
+        Parameters
+        ----------
+        topics : str or iterable of str, optional
+            Only these topics (unknown names raise ``ValueError``); default all.
+        start_ns, end_ns : int, optional
+            Inclusive log-time range [ns].
+        raw : bool
+            Yield the CDR bytes instead of deserialized messages.
+
+        Yields
+        ------
+        (topic, log_time_ns, msg or bytes)
+        """
+        wanted: set[str] | None = None
+        if topics is not None:
+            wanted = {topics} if isinstance(topics, str) else set(topics)
+            unknown = sorted(wanted - set(self.topics))
+            if unknown:
+                msg = f'topics {unknown} are not in {self.path} (it has {sorted(self.topics)})'
+                raise ValueError(msg)
+        if start_ns is not None and end_ns is not None and start_ns > end_ns:
+            msg = f'start_ns = {start_ns} is after end_ns = {end_ns}'
+            raise ValueError(msg)
+        for f, by_id in zip(self._files, self._channel_topic):
+            ids = None if wanted is None else {c for c, t in by_id.items() if t in wanted}
+            for cid, log_ns, _pub, data in f.iter_raw(ids, start_ns, end_ns):
+                topic = by_id.get(cid)
+                if topic is None:
+                    continue
+                yield topic, log_ns, (bytes(data) if raw else self._decode(topic, data))
+
+    def _decode(self, topic: str, data: bytes) -> Any:
+        dec = self._decoders.get(topic)
+        if dec is None:
+            dec = self._decoders[topic] = self._make_decoder(topic)
+        try:
+            return dec(data)
+        except Exception as exc:  # noqa: BLE001
+            msg = f'{self.path}: a message on {topic} does not deserialize ({_describe(exc)})'
+            raise BagError(msg) from None
+
+    def _make_decoder(self, topic: str) -> Callable[[bytes], Any]:
+        info = self.topics[topic]
+        cls = message_class(info.msg_type)
+        if cls is not None:
+            from rclpy.serialization import deserialize_message
+
+            return lambda data: deserialize_message(bytes(data), cls)
+        schema = self._schema_of.get(topic)
+        if schema is None or schema.encoding not in ('ros2msg', 'ros2idl'):
+            msg = f'{self.path}: {topic} ({info.msg_type}) has no usable schema to decode with'
+            raise BagError(msg)
+        from mcap.records import Schema
+        from mcap_ros2.decoder import DecoderFactory
+
+        decoder = DecoderFactory().decoder_for(
+            'cdr', Schema(id=schema.id, name=schema.name, encoding=schema.encoding,
+                          data=schema.data))
+        if decoder is None:
+            msg = f'{self.path}: no decoder for {topic} ({info.msg_type})'
+            raise BagError(msg)
+        return decoder
+
+    def close(self) -> None:
+        """Close the files."""
+        for f in self._files:
+            f.close()
+
+    def __enter__(self) -> BagReader:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def message_class(msg_type: str) -> type | None:
+    """
+    The installed rclpy message class of ``pkg/msg/Type``, or ``None`` if it does not import.
+
+    This is what ``rosidl_runtime_py.utilities.get_message`` does, without that package.
+    """
+    parts = msg_type.split('/')
+    if len(parts) == 2:
+        parts = [parts[0], 'msg', parts[1]]
+    if len(parts) != 3:
+        return None
+    try:
+        module = importlib.import_module(f'{parts[0]}.{parts[1]}')
+        return getattr(module, parts[2])
+    except (ImportError, AttributeError):
+        return None

@@ -1,0 +1,461 @@
+"""
+:class:`BagWriter`: record a rosbag2 bag directory (``metadata.yaml`` + ``<name>_0.mcap``).
+
+The file is what ``ros2 bag record -s mcap`` writes in ROS 2 Jazzy:
+
+- MCAP header with profile ``ros2``;
+- one Schema per message type, encoding ``ros2msg``, holding the full definition with its
+  dependencies (:mod:`crane_ehs.bag.definitions`);
+- one Channel per topic, message encoding ``cdr``, with channel metadata
+  ``offered_qos_profiles`` (YAML string, :mod:`crane_ehs.bag.qos`) and ``topic_type_hash``
+  (``RIHS01_...``);
+- Messages whose data is CDR as rclpy serializes it, ``log_time`` the graph's clock (sim time
+  in our runs) and ``publish_time`` the sender's stamp when known;
+- chunks (zstd, lz4 or uncompressed) with message indexes, a summary with chunk indexes,
+  Statistics and summary offsets (the ``mcap`` writer does these);
+- a ``rosbag2`` metadata record with ``serialized_metadata`` (the bag's metadata, as rosbag2's
+  ``update_metadata`` writes at close) and ``ROS_DISTRO`` (as earlier rosbag2 versions wrote;
+  rosbag2's reader accepts both keys).
+
+Beyond rosbag2, every bag says how it was made: ``custom_data`` (in ``metadata.yaml`` and the
+``rosbag2`` record) always carries ``crane_ehs.version``, plus whatever the caller passes, and
+the caller's ``metadata`` mapping becomes extra MCAP metadata records written at the start of
+the file, so even an interrupted recording keeps them.
+
+Interruption
+------------
+A chunk is closed and handed to the operating system at least every ``chunk_interval_s`` of
+log time and whenever it reaches ``chunk_size_bytes`` (and on :meth:`BagWriter.flush`).
+``metadata.yaml`` is written when the bag is opened and rewritten (atomically) after every
+flushed chunk and at close, so it always describes the data that is safely in the file. If the
+process is killed, at most the open chunk is lost; :class:`~crane_ehs.bag.BagReader` reads the
+unfinished file's complete chunks and warns. ``close()`` finalizes the summary and footer; it
+is also registered with :mod:`atexit`, and the recorder node calls it on SIGINT/SIGTERM.
+
+Log time must be non-decreasing within the file (readers and ``ros2 bag play`` assume log-time
+order). With ``time_order='clamp'`` (default) a message stamped earlier than its predecessor is
+written at the predecessor's log time and counted in :attr:`BagWriter.clamped_count`; with
+``'reject'`` it is dropped and counted in :attr:`BagWriter.rejected_count`.
+"""
+
+from __future__ import annotations
+
+import atexit
+import importlib.metadata
+import shutil
+import warnings
+import weakref
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+from . import qos as _qos
+from .definitions import message_definition, split_type
+from .errors import BagError
+from .metadata import ROS_DISTRO, bag_info, serialize, write_metadata
+
+__all__ = ['BagWriter']
+
+_COMPRESSIONS = ('zstd', 'lz4', 'none')
+_TIME_ORDERS = ('clamp', 'reject')
+# Per-message record overhead inside a chunk (opcode, length, channel, sequence, two times) plus
+# its message-index entry; only used to decide when a chunk is full.
+_MESSAGE_OVERHEAD = 1 + 8 + 2 + 4 + 8 + 8 + 16
+
+
+def _package_version() -> str:
+    from crane_ehs import __version__
+
+    return __version__
+
+
+def _mcap_version() -> str:
+    try:
+        return importlib.metadata.version('mcap')
+    except importlib.metadata.PackageNotFoundError:
+        return 'unknown'
+
+
+def _check_str_map(name: str, value: Mapping[str, Any] | None) -> dict[str, str]:
+    if value is None:
+        return {}
+    if not isinstance(value, Mapping):
+        msg = f'{name} must be a mapping of str to str, got {type(value).__name__}'
+        raise ValueError(msg)
+    out = {}
+    for k, v in value.items():
+        if not isinstance(k, str) or not isinstance(v, str):
+            msg = f'{name}[{k!r}] = {v!r}: keys and values must be str'
+            raise ValueError(msg)
+        out[k] = v
+    return out
+
+
+def _close_at_exit(ref: weakref.ref) -> None:
+    writer = ref()
+    if writer is not None:
+        try:
+            writer.close()
+        except Exception as exc:  # noqa: BLE001 - nothing left to report to at exit
+            warnings.warn(f'closing bag at exit failed: {exc}', RuntimeWarning, stacklevel=1)
+
+
+class BagWriter:
+    """
+    Write a rosbag2-compatible MCAP bag directory.
+
+    Parameters
+    ----------
+    bag_dir : str or Path
+        Bag directory to create; it must not exist or be empty. The MCAP file is
+        ``<bag_dir>/<basename>_0.mcap`` as ``ros2 bag record`` names it.
+    compression : {'zstd', 'lz4', 'none'}
+        MCAP chunk compression.
+    chunk_interval_s : float
+        Longest span of log time [s] one chunk covers before it is flushed to the file (> 0).
+    chunk_size_bytes : int
+        Uncompressed size [bytes] at which a chunk is flushed regardless of time (>= 1024).
+    custom_data : mapping of str to str, optional
+        Stored in ``metadata.yaml`` ``custom_data`` and in the ``rosbag2`` record; keys of
+        :meth:`set_custom_data` calls are added until close. ``crane_ehs.version`` is always set.
+    metadata : mapping of str to mapping of str to str, optional
+        Extra MCAP metadata records (name -> key/value), written at the start of the file.
+    time_order : {'clamp', 'reject'}
+        What to do with a message whose log time is earlier than the previous one.
+    overwrite : bool
+        Remove an existing non-empty ``bag_dir`` first instead of refusing.
+
+    Examples
+    --------
+    >>> with BagWriter(tmp / 'run') as w:                       # doctest: +SKIP
+    ...     w.add_topic('/crane/ehs/power', 'std_msgs/msg/Float64')
+    ...     w.write('/crane/ehs/power', cdr_bytes, log_time_ns=1_000_000_000)
+    """
+
+    def __init__(
+        self,
+        bag_dir: str | Path,
+        *,
+        compression: str = 'zstd',
+        chunk_interval_s: float = 1.0,
+        chunk_size_bytes: int = 1024 * 1024,
+        custom_data: Mapping[str, str] | None = None,
+        metadata: Mapping[str, Mapping[str, str]] | None = None,
+        time_order: str = 'clamp',
+        overwrite: bool = False,
+    ) -> None:
+        import mcap.writer as mw
+
+        if compression not in _COMPRESSIONS:
+            msg = f'compression {compression!r} is not one of {_COMPRESSIONS}'
+            raise ValueError(msg)
+        if time_order not in _TIME_ORDERS:
+            msg = f'time_order {time_order!r} is not one of {_TIME_ORDERS}'
+            raise ValueError(msg)
+        try:
+            interval = float(chunk_interval_s)
+        except (TypeError, ValueError):
+            interval = float('nan')
+        if not interval > 0.0 or interval == float('inf'):
+            msg = f'chunk_interval_s = {chunk_interval_s!r} s is outside (0, inf)'
+            raise ValueError(msg)
+        if not isinstance(chunk_size_bytes, int) or chunk_size_bytes < 1024:
+            msg = f'chunk_size_bytes = {chunk_size_bytes!r} is outside [1024, inf)'
+            raise ValueError(msg)
+        self._custom = {'crane_ehs.version': _package_version()}
+        self._custom.update(_check_str_map('custom_data', custom_data))
+        extra_records = {}
+        for name, record in (metadata or {}).items():
+            if not isinstance(name, str) or name == 'rosbag2':
+                msg = f'metadata record name {name!r} must be a str other than "rosbag2"'
+                raise ValueError(msg)
+            extra_records[name] = _check_str_map(f'metadata[{name!r}]', record)
+
+        self.path = Path(bag_dir)
+        if self.path.exists() and (not self.path.is_dir() or any(self.path.iterdir())):
+            if not overwrite:
+                msg = f'{self.path}: exists and is not an empty directory (pass overwrite=True)'
+                raise BagError(msg)
+            if self.path.is_dir():
+                shutil.rmtree(self.path)
+            else:
+                self.path.unlink()
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+            self.file_name = f'{self.path.name}_0.mcap'
+            self.file_path = self.path / self.file_name
+            self._stream = open(self.file_path, 'wb')
+        except OSError as exc:
+            msg = f'{self.path}: cannot create bag: {exc.strerror or exc}'
+            raise BagError(msg) from None
+
+        comp = {'zstd': mw.CompressionType.ZSTD, 'lz4': mw.CompressionType.LZ4,
+                'none': mw.CompressionType.NONE}[compression]
+        # Chunking is driven here (time and size), so the library's own size trigger is off.
+        self._mcap = mw.Writer(self._stream, chunk_size=2**62, compression=comp,
+                               enable_crcs=True)
+        self._mcap.start(profile='ros2',
+                         library=f'crane_ehs {_package_version()}; mcap-python {_mcap_version()}')
+        for name, record in extra_records.items():
+            self._mcap.add_metadata(name, record)
+
+        self.compression = compression
+        self.chunk_interval_ns = int(round(interval * 1e9))
+        self.chunk_size_bytes = chunk_size_bytes
+        self.time_order = time_order
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        self._topics: list[dict[str, Any]] = []
+        self._counts: dict[str, int] = {}
+        self._by_channel: dict[int, str] = {}
+        self._channel_counts: dict[int, int] = {}
+        self._start_ns: int | None = None
+        self._last_ns = -1
+        self._chunk_start_ns = -1
+        self._chunk_bytes = 0
+        self._chunk_messages = 0
+        self._flushed = ({}, None, None)  # counts, start, end of the data safely in the file
+        self.clamped_count = 0
+        self.rejected_count = 0
+        self.chunks_flushed = 0
+        self._closed = False
+        self._write_metadata_file(final=False)
+        atexit.register(_close_at_exit, weakref.ref(self))
+
+    # -- topics ---------------------------------------------------------------------------
+    def add_topic(
+        self,
+        topic: str,
+        msg_type: str,
+        *,
+        offered_qos_profiles: Iterable[Any] | Any | None = None,
+        type_hash: str | None = None,
+    ) -> None:
+        """
+        Declare a topic (an MCAP channel) before writing messages on it.
+
+        Parameters
+        ----------
+        topic : str
+            Fully qualified topic name, e.g. ``'/crane/joint_states'``.
+        msg_type : str
+            ``pkg/msg/Type``, e.g. ``'sensor_msgs/msg/JointState'``.
+        offered_qos_profiles : list of (rclpy QoSProfile or dict), optional
+            The publishers' QoS; default one reliable, volatile, keep-last-10 profile.
+        type_hash : str, optional
+            ``RIHS01_...`` as the publishers announce it; default the installed type's hash.
+
+        Raises
+        ------
+        ValueError
+            Bad topic or type name, or the topic already exists with another type.
+        """
+        self._check_open()
+        if not isinstance(topic, str) or not topic.startswith('/') or ' ' in topic:
+            msg = f'topic {topic!r} must be a fully qualified name starting with "/"'
+            raise ValueError(msg)
+        pkg, sub, name = split_type(msg_type)
+        msg_type = f'{pkg}/{sub}/{name}'
+        if topic in self._channels:
+            known = next(t['type'] for t in self._topics if t['name'] == topic)
+            if known != msg_type:
+                msg = f'topic {topic!r} already recorded with type {known}, not {msg_type}'
+                raise ValueError(msg)
+            return
+        if offered_qos_profiles is None:
+            profiles = [_qos.default_profile()]
+        else:
+            profiles = _qos.normalize_profiles(offered_qos_profiles)
+        schema_id = self._schemas.get(msg_type)
+        if schema_id is None:
+            try:
+                d = message_definition(msg_type)
+                encoding, text, installed_hash = d.encoding, d.text, d.type_hash
+            except BagError as exc:
+                # rosbag2 records such topics with an empty 'unknown' definition.
+                warnings.warn(f'{self.file_path}: {exc}; schema left empty', RuntimeWarning,
+                              stacklevel=2)
+                encoding, text, installed_hash = 'unknown', '', ''
+            schema_id = self._mcap.register_schema(msg_type, encoding, text.encode('utf-8'))
+            self._schemas[msg_type] = schema_id
+        else:
+            installed_hash = next(
+                (t['type_description_hash'] for t in self._topics if t['type'] == msg_type), '')
+        digest = type_hash if type_hash else installed_hash
+        channel_id = self._mcap.register_channel(
+            topic, 'cdr', schema_id,
+            {'offered_qos_profiles': _qos.profiles_to_yaml(profiles), 'topic_type_hash': digest},
+        )
+        self._channels[topic] = channel_id
+        self._by_channel[channel_id] = topic
+        self._channel_counts[channel_id] = 0
+        self._topics.append({'name': topic, 'type': msg_type, 'offered_qos_profiles': profiles,
+                             'type_description_hash': digest})
+        self._write_metadata_file(final=False)
+
+    @property
+    def topics(self) -> dict[str, str]:
+        """Topic name -> message type of every declared topic."""
+        return {t['name']: t['type'] for t in self._topics}
+
+    def set_custom_data(self, key: str, value: str) -> None:
+        """Add or replace one ``custom_data`` entry (stored at the next flush and at close)."""
+        self._custom.update(_check_str_map('custom_data', {key: value}))
+
+    # -- messages -------------------------------------------------------------------------
+    def write(
+        self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int | None = None
+    ) -> None:
+        """
+        Write one serialized (CDR) message.
+
+        Parameters
+        ----------
+        topic : str
+            A topic declared with :meth:`add_topic`.
+        data : bytes
+            The message as rclpy serializes it.
+        log_time_ns : int
+            Receive time on the graph's clock [ns] (>= 0, non-decreasing; see ``time_order``).
+        publish_time_ns : int, optional
+            Sender's stamp [ns]; defaults to ``log_time_ns``.
+        """
+        try:
+            channel_id = self._channels[topic]
+        except KeyError:
+            self._check_open()
+            msg = f'{self.file_path}: topic {topic!r} was not added (call add_topic first)'
+            raise BagError(msg) from None
+        if type(log_time_ns) is not int:
+            log_time_ns = self._as_ns('log_time_ns', log_time_ns)
+        if log_time_ns < self._last_ns:
+            if self.time_order == 'reject':
+                self.rejected_count += 1
+                return
+            self.clamped_count += 1
+            log_time_ns = self._last_ns
+        elif log_time_ns < 0:
+            msg = f'log_time_ns = {log_time_ns} is outside [0, 2**63)'
+            raise ValueError(msg)
+        if publish_time_ns is None:
+            publish_time_ns = log_time_ns
+        elif type(publish_time_ns) is not int:
+            publish_time_ns = self._as_ns('publish_time_ns', publish_time_ns)
+        if self._closed:
+            self._check_open()
+        self._mcap.add_message(channel_id, log_time_ns, data, publish_time_ns)
+        self._last_ns = log_time_ns
+        self._channel_counts[channel_id] += 1
+        if self._chunk_messages == 0:
+            self._chunk_start_ns = log_time_ns
+            if self._start_ns is None:
+                self._start_ns = log_time_ns
+        self._chunk_messages += 1
+        self._chunk_bytes += len(data) + _MESSAGE_OVERHEAD
+        if (self._chunk_bytes >= self.chunk_size_bytes
+                or log_time_ns - self._chunk_start_ns >= self.chunk_interval_ns):
+            self.flush()
+
+    def write_message(
+        self, topic: str, msg: Any, log_time_ns: int, publish_time_ns: int | None = None
+    ) -> None:
+        """Serialize an rclpy message with ``rclpy.serialization`` and :meth:`write` it."""
+        from rclpy.serialization import serialize_message
+
+        self.write(topic, serialize_message(msg), log_time_ns, publish_time_ns)
+
+    @staticmethod
+    def _as_ns(name: str, value: Any) -> int:
+        try:
+            ns = int(value)
+        except (TypeError, ValueError, OverflowError):
+            ns = -1
+        if ns < 0 or ns != value:
+            msg = f'{name} = {value!r} is not an integer in [0, 2**63) nanoseconds'
+            raise ValueError(msg)
+        return ns
+
+    @property
+    def message_count(self) -> int:
+        """Messages written so far (including the open chunk)."""
+        return sum(self._channel_counts.values())
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Messages written so far per topic."""
+        return {self._by_channel[c]: n for c, n in self._channel_counts.items()}
+
+    # -- flushing and closing -------------------------------------------------------------
+    def flush(self) -> None:
+        """
+        Close the open chunk, hand it to the operating system and update ``metadata.yaml``.
+
+        After this returns, everything written so far survives the process being killed. Does
+        nothing when the open chunk is empty.
+        """
+        if self._closed or self._chunk_messages == 0:
+            return
+        try:
+            self._mcap.flush()
+        except OSError as exc:
+            msg = f'{self.file_path}: write failed: {exc.strerror or exc}'
+            raise BagError(msg) from None
+        self.chunks_flushed += 1
+        self._chunk_messages = 0
+        self._chunk_bytes = 0
+        self._flushed = (self.counts, self._start_ns, self._last_ns)
+        self._write_metadata_file(final=False)
+
+    def _info(self, final: bool) -> dict[str, Any]:
+        counts, start, end = (self.counts, self._start_ns, self._last_ns) if final \
+            else self._flushed
+        if start is None:
+            end = None
+        return bag_info(file_name=self.file_name, topics=self._topics, counts=counts,
+                        start_ns=start, end_ns=end, custom_data=self._custom)
+
+    def _write_metadata_file(self, final: bool) -> None:
+        try:
+            write_metadata(self.path, self._info(final))
+        except OSError as exc:
+            msg = f'{self.path}: cannot write metadata.yaml: {exc.strerror or exc}'
+            raise BagError(msg) from None
+
+    def close(self) -> None:
+        """
+        Finish the bag: last chunk, ``rosbag2`` metadata record, summary, footer, final
+        ``metadata.yaml``. Safe to call more than once.
+        """
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            info = self._info(final=True)
+            self._mcap.add_metadata(
+                'rosbag2', {'serialized_metadata': serialize(info), 'ROS_DISTRO': ROS_DISTRO})
+            self._mcap.finish()
+            self._stream.close()
+        except OSError as exc:
+            msg = f'{self.file_path}: finishing the file failed: {exc.strerror or exc}'
+            raise BagError(msg) from None
+        self._write_metadata_file(final=True)
+        if self.clamped_count:
+            warnings.warn(
+                f'{self.file_path}: {self.clamped_count} message(s) had a log time earlier '
+                'than their predecessor and were written at the predecessor\'s time',
+                RuntimeWarning, stacklevel=2)
+
+    @property
+    def closed(self) -> bool:
+        """Whether :meth:`close` has run."""
+        return self._closed
+
+    def _check_open(self) -> None:
+        if self._closed:
+            msg = f'{self.file_path}: bag is closed'
+            raise BagError(msg)
+
+    def __enter__(self) -> BagWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
