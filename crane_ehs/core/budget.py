@@ -1,0 +1,639 @@
+"""
+Sensor-node energy budget: does a node on the bottom block stay alive on the harvest?
+
+Owns the public API of the budget model — :class:`SensorNodeBudget` (streaming, one
+:meth:`~SensorNodeBudget.step` per input sample, as the ROS node uses it), :func:`run_budget`
+(batch evaluation of a whole trace into a :class:`BudgetTrace`), trace I/O
+(:func:`load_trace_csv`) and the synthetic crane duty-cycle trace
+(:func:`synthetic_crane_trace`). The physics lives in :mod:`crane_ehs.core.budget_kernel`
+(jitted), the parameters in :mod:`crane_ehs.core.budget_params`.
+
+Signal chain (one storage node, the PMIC's VSTOR = VBAT)::
+
+    P_in ──▶ [cold start | boost, eta(P_in, V)] ──▶ (+)──[R_esr]──[ C or cell ]──▶ leakage
+     (W)        shed above V_OV                      │
+                                                     ├──▶ I_q (PMIC quiescent)
+                                                     └──▶ [buck, eta_buck] ──▶ V_out ──▶ load
+                                                          gated by VBAT_OK hysteresis
+
+The model is the one harvesting-node simulators use (Shepherd's virtual converter, Simba's
+BQ25570 module): a state machine of cold start / charging / overvoltage over an energy buffer,
+with a switched, duty-cycled load. See ``docs/budget.md`` for the equations and parameters.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from crane_ehs.core import budget_kernel as _k
+from crane_ehs.core.budget_params import (
+    CellParams,
+    LoadParams,
+    PmicParams,
+    SensorNodeParams,
+    StorageParams,
+    SupercapParams,
+)
+
+__all__ = [
+    'LEDGER_KEYS',
+    'LOAD_STATES',
+    'BudgetTrace',
+    'CellParams',
+    'LoadParams',
+    'PmicParams',
+    'SensorNodeBudget',
+    'SensorNodeParams',
+    'StorageParams',
+    'SupercapParams',
+    'load_trace_csv',
+    'run_budget',
+    'synthetic_crane_trace',
+]
+
+#: Load-state names, indexed by the integer codes in :attr:`BudgetTrace.load_state`.
+LOAD_STATES = _k.LOAD_STATES
+
+#: Keys of the energy account, in the order ``in = stored + delivered + losses``.
+LEDGER_KEYS = (
+    'harvested_j',
+    'stored_delta_j',
+    'delivered_j',
+    'conversion_loss_j',
+    'shed_j',
+    'leakage_j',
+    'quiescent_j',
+    'esr_loss_j',
+    'residual_j',
+)
+
+_MONTH_S = 30.0 * 86400.0
+
+
+def _pwl(x: float, xs: tuple[float, ...], ys: tuple[float, ...]) -> float:
+    return float(np.interp(x, xs, ys))
+
+
+@dataclasses.dataclass(frozen=True)
+class _Packed:
+    pa: np.ndarray
+    eff_logp: np.ndarray
+    eff_v: np.ndarray
+    eff_tab: np.ndarray
+    soc_tab: np.ndarray
+    ocv_tab: np.ndarray
+    ecum: np.ndarray
+    e_init_j: float
+    v_max_v: float
+
+    def args(self) -> tuple:
+        return (self.pa, self.eff_logp, self.eff_v, self.eff_tab, self.soc_tab, self.ocv_tab,
+                self.ecum)
+
+    def vargs(self) -> tuple:
+        return (self.pa, self.soc_tab, self.ocv_tab, self.ecum)
+
+
+def _cell_ecum(cell: CellParams) -> np.ndarray:
+    s = np.asarray(cell.ocv_soc_frac, dtype=np.float64)
+    v = np.asarray(cell.ocv_v, dtype=np.float64)
+    seg = cell.capacity_c * 0.5 * (v[1:] + v[:-1]) * np.diff(s)
+    return np.concatenate(([0.0], np.cumsum(seg)))
+
+
+def _pack(p: SensorNodeParams) -> _Packed:
+    pm, st, ld = p.pmic, p.storage, p.load
+    cell = st.cell
+    soc_tab = np.asarray(cell.ocv_soc_frac, dtype=np.float64)
+    ocv_tab = np.asarray(cell.ocv_v, dtype=np.float64)
+    ecum = _cell_ecum(cell)
+    pa = np.zeros(_k.N_PARAMS)
+    if st.kind == 'supercap':
+        sc = st.supercap
+        c = sc.capacitance_f
+        pa[_k.P_KIND] = 0.0
+        pa[_k.P_C] = c
+        pa[_k.P_R] = sc.esr_ohm
+        if sc.leakage_model == 'resistance':
+            pa[_k.P_LEAK_K] = 2.0 / (sc.leakage_resistance_ohm * c)
+        else:
+            pa[_k.P_LEAK_I] = sc.leakage_current_a
+        e_ov = 0.5 * c * pm.v_bat_ov_v**2
+        e_uv = 0.5 * c * pm.v_bat_uv_v**2
+        e_init = 0.5 * c * sc.initial_voltage_v**2
+        v_max = pm.v_bat_ov_v
+    else:
+        pa[_k.P_KIND] = 1.0
+        pa[_k.P_R] = cell.internal_resistance_ohm
+        pa[_k.P_Q_C] = cell.capacity_c
+        pa[_k.P_LEAK_I] = cell.self_discharge_frac_per_month * cell.capacity_c / _MONTH_S
+
+        def energy_at_v(v: float) -> float:
+            soc = _pwl(v, cell.ocv_v, cell.ocv_soc_frac)
+            return float(_k.cell_energy(soc, soc_tab, ocv_tab, ecum, cell.capacity_c))
+
+        e_ov = energy_at_v(pm.v_bat_ov_v)
+        e_uv = energy_at_v(pm.v_bat_uv_v)
+        e_init = float(_k.cell_energy(cell.initial_soc_frac, soc_tab, ocv_tab, ecum,
+                                      cell.capacity_c))
+        v_max = min(pm.v_bat_ov_v, cell.ocv_v[-1])
+    pa[_k.P_CS_P] = pm.cold_start_p_min_w
+    pa[_k.P_CS_V] = pm.cold_start_v_min_v
+    pa[_k.P_CS_ETA] = pm.cold_start_efficiency_frac
+    pa[_k.P_CHGEN] = pm.v_stor_chgen_v
+    pa[_k.P_MAIN_P] = pm.main_p_min_w
+    pa[_k.P_MAIN_V] = pm.main_v_in_min_v
+    pa[_k.P_E_OV] = e_ov
+    pa[_k.P_E_UV] = e_uv
+    pa[_k.P_V_UV] = pm.v_bat_uv_v
+    pa[_k.P_V_OK_HI] = pm.v_ok_high_v
+    pa[_k.P_V_OK_LO] = pm.v_ok_low_v
+    pa[_k.P_IQ] = pm.quiescent_current_a
+    pa[_k.P_V_OUT] = pm.v_out_v
+    pa[_k.P_ETA_BUCK] = pm.buck_efficiency_frac
+    pa[_k.P_I_SLEEP] = ld.sleep_current_a
+    pa[_k.P_I_MEAS] = ld.measure_current_a
+    pa[_k.P_T_MEAS] = ld.measure_duration_s
+    pa[_k.P_I_TX] = ld.transmit_current_a
+    pa[_k.P_T_TX] = ld.transmit_duration_s
+    pa[_k.P_PERIOD] = ld.sample_period_s
+    pa[_k.P_ADAPTIVE] = 1.0 if ld.adaptive else 0.0
+    pa[_k.P_PER_MIN] = ld.period_min_s
+    pa[_k.P_PER_MAX] = ld.period_max_s
+    pa[_k.P_AD_VLO] = ld.adapt_v_low_v
+    pa[_k.P_AD_VHI] = ld.adapt_v_high_v
+    pa[_k.P_H_MAX] = p.max_substep_s
+    n_p, n_v = len(pm.eff_power_w), len(pm.eff_storage_v)
+    return _Packed(
+        pa=pa,
+        eff_logp=np.log10(np.asarray(pm.eff_power_w, dtype=np.float64)),
+        eff_v=np.asarray(pm.eff_storage_v, dtype=np.float64),
+        eff_tab=np.asarray(pm.eff_table_frac, dtype=np.float64).reshape(n_p, n_v),
+        soc_tab=soc_tab,
+        ocv_tab=ocv_tab,
+        ecum=ecum,
+        e_init_j=e_init,
+        v_max_v=v_max,
+    )
+
+
+def _initial_state(pk: _Packed, p: SensorNodeParams) -> np.ndarray:
+    st = np.zeros(_k.N_STATE)
+    st[_k.S_E] = pk.e_init_j
+    st[_k.S_E0] = pk.e_init_j
+    v0 = float(_k.voltage_of(pk.e_init_j, *pk.vargs()))
+    if v0 >= p.pmic.v_ok_high_v:
+        st[_k.S_ENABLED] = 1.0
+        st[_k.S_PHASE] = _k.SLEEP
+    else:
+        st[_k.S_PHASE] = _k.OFF
+    period0 = p.load.sample_period_s
+    if p.load.adaptive:
+        period0 = float(_k._period(v0, pk.pa))
+    st[_k.S_NEXT_SAMPLE] = period0
+    return st
+
+
+def _ledger(st: np.ndarray) -> dict[str, float]:
+    out = {
+        'harvested_j': float(st[_k.S_HARVESTED]),
+        'stored_delta_j': float(st[_k.S_E] - st[_k.S_E0]),
+        'delivered_j': float(st[_k.S_DELIVERED]),
+        'conversion_loss_j': float(st[_k.S_CONV]),
+        'shed_j': float(st[_k.S_SHED]),
+        'leakage_j': float(st[_k.S_LEAK]),
+        'quiescent_j': float(st[_k.S_QUIESCENT]),
+        'esr_loss_j': float(st[_k.S_ESR]),
+    }
+    out['residual_j'] = out['harvested_j'] - sum(
+        v for k, v in out.items() if k != 'harvested_j'
+    )
+    return out
+
+
+def _check_params(params: SensorNodeParams | None) -> SensorNodeParams:
+    if params is None:
+        return SensorNodeParams()
+    if not isinstance(params, SensorNodeParams):
+        msg = f'params must be a SensorNodeParams, got {type(params).__name__}'
+        raise TypeError(msg)
+    return params
+
+
+class SensorNodeBudget:
+    """
+    Streaming energy budget of one sensor node.
+
+    Parameters
+    ----------
+    params : SensorNodeParams, optional
+        Node design; defaults to :class:`SensorNodeParams()`.
+
+    Examples
+    --------
+    >>> b = SensorNodeBudget()
+    >>> n = b.step(0.01, 40e-6)   # 10 ms at 40 uW into the PMIC
+    >>> b.t_s
+    0.01
+    """
+
+    def __init__(self, params: SensorNodeParams | None = None) -> None:
+        self.params = _check_params(params)
+        self._pk = _pack(self.params)
+        self._args = self._pk.args()
+        self._vargs = self._pk.vargs()
+        self._st = _initial_state(self._pk, self.params)
+
+    def step(self, dt_s: float, power_in_w: float, input_voltage_v: float | None = None) -> int:
+        """
+        Advance by ``dt_s`` [s] with constant input power ``power_in_w`` [W].
+
+        Parameters
+        ----------
+        dt_s : float
+            Step length, >= 0 [s].
+        power_in_w : float
+            Harvester power into its equivalent load, >= 0 [W], held over the step.
+        input_voltage_v : float, optional
+            Harvester input voltage [V] for the cold-start and main-charger input-voltage
+            thresholds; without it only the power thresholds apply.
+
+        Returns
+        -------
+        int
+            Measurements completed during this step.
+        """
+        if not (dt_s >= 0.0 and math.isfinite(dt_s)):
+            msg = f'dt_s = {dt_s!r} must be finite and >= 0 [s]'
+            raise ValueError(msg)
+        if not (power_in_w >= 0.0 and math.isfinite(power_in_w)):
+            msg = f'power_in_w = {power_in_w!r} must be finite and >= 0 [W]'
+            raise ValueError(msg)
+        if input_voltage_v is None:
+            return _k.advance(self._st, *self._args, float(dt_s), float(power_in_w), 0.0, False)
+        if not math.isfinite(input_voltage_v):
+            msg = f'input_voltage_v = {input_voltage_v!r} must be finite [V]'
+            raise ValueError(msg)
+        return _k.advance(self._st, *self._args, float(dt_s), float(power_in_w),
+                          float(input_voltage_v), True)
+
+    # -- state --------------------------------------------------------------------------
+    @property
+    def t_s(self) -> float:
+        """Time since the start [s]."""
+        return float(self._st[_k.S_T])
+
+    @property
+    def stored_energy_j(self) -> float:
+        """Energy in the storage element [J] (½CV² or the cell's ∫OCV dQ)."""
+        return float(self._st[_k.S_E])
+
+    @property
+    def storage_voltage_v(self) -> float:
+        """Open-circuit storage voltage [V]."""
+        return float(_k.voltage_of(self._st[_k.S_E], *self._vargs))
+
+    @property
+    def soc_frac(self) -> float:
+        """State of charge: cell SOC, or E / E(V_BAT_OV) for the supercapacitor [0-1]."""
+        return float(_k.soc_of(self._st[_k.S_E], *self._vargs))
+
+    @property
+    def output_enabled(self) -> bool:
+        """VBAT_OK-style output enable (load powered)."""
+        return bool(self._st[_k.S_ENABLED] == 1.0)
+
+    @property
+    def load_state(self) -> str:
+        """'off', 'sleep', 'measure' or 'transmit'."""
+        return LOAD_STATES[int(self._st[_k.S_PHASE])]
+
+    @property
+    def measurements_done(self) -> int:
+        """Measurements completed so far."""
+        return int(self._st[_k.S_DONE])
+
+    @property
+    def measurements_missed(self) -> int:
+        """Scheduled measurements not completed (output off, too little energy, aborted)."""
+        return int(self._st[_k.S_MISSED])
+
+    @property
+    def charging(self) -> bool:
+        """Whether the last interval put harvested energy into storage."""
+        return bool(self._st[_k.S_CHARGING] == 1.0)
+
+    @property
+    def uptime_s(self) -> float:
+        """Time with the output enabled [s]."""
+        return float(self._st[_k.S_UPTIME])
+
+    @property
+    def v_max_v(self) -> float:
+        """Highest storage voltage the model admits (V_BAT_OV, or the cell's top OCV) [V]."""
+        return self._pk.v_max_v
+
+    def ledger(self) -> dict[str, float]:
+        """
+        Energy account since the start [J].
+
+        ``harvested_j = stored_delta_j + delivered_j + conversion_loss_j + shed_j +
+        leakage_j + quiescent_j + esr_loss_j + residual_j``; ``residual_j`` is round-off.
+        """
+        return _ledger(self._st)
+
+
+@dataclasses.dataclass
+class BudgetTrace:
+    """
+    Result of :func:`run_budget`: the node's state at every input sample time.
+
+    Attributes
+    ----------
+    t_s, power_w : ndarray, shape (n,)
+        Input sample times [s] and input power [W] (held until the next sample).
+    storage_voltage_v, soc_frac : ndarray, shape (n,)
+        Open-circuit storage voltage [V] and state of charge [0-1] at ``t_s``.
+    output_enabled, charging : ndarray of bool, shape (n,)
+    load_state : ndarray of int8, shape (n,)
+        Codes into :data:`LOAD_STATES` ('off', 'sleep', 'measure', 'transmit').
+    measurements_done, measurements_missed : ndarray of int64, shape (n,)
+        Cumulative counts.
+    ledger : dict
+        Final energy account [J], keys :data:`LEDGER_KEYS`.
+    uptime_s : float
+        Time with the output enabled [s].
+    params : SensorNodeParams
+    """
+
+    t_s: np.ndarray
+    power_w: np.ndarray
+    storage_voltage_v: np.ndarray
+    soc_frac: np.ndarray
+    output_enabled: np.ndarray
+    load_state: np.ndarray
+    measurements_done: np.ndarray
+    measurements_missed: np.ndarray
+    charging: np.ndarray
+    ledger: dict[str, float]
+    uptime_s: float
+    params: SensorNodeParams
+
+    @property
+    def load_state_names(self) -> list[str]:
+        """``load_state`` as strings."""
+        return [LOAD_STATES[int(c)] for c in self.load_state]
+
+    def summary(self) -> dict[str, Any]:
+        """
+        Headline figures of the run.
+
+        Returns
+        -------
+        dict
+            ``duration_s``, ``uptime_frac`` (time with output enabled / duration),
+            ``measurements_done``, ``measurements_missed``, ``measurements_per_hour``,
+            ``completed_frac`` (done / scheduled), ``mean_harvest_w``, ``storage_voltage_*``
+            (initial, final, min, max) [V], ``final_soc_frac``, ``closure_frac`` (residual /
+            harvested) and every ledger entry [J].
+        """
+        duration = float(self.t_s[-1] - self.t_s[0]) if self.t_s.size else 0.0
+        done = int(self.measurements_done[-1]) if self.t_s.size else 0
+        missed = int(self.measurements_missed[-1]) if self.t_s.size else 0
+        led = self.ledger
+        scale = max(abs(led['harvested_j']), sum(abs(v) for v in led.values()) / 2.0, 1e-300)
+        out: dict[str, Any] = {
+            'duration_s': duration,
+            'uptime_frac': min(self.uptime_s / duration, 1.0) if duration > 0 else float('nan'),
+            'measurements_done': done,
+            'measurements_missed': missed,
+            'measurements_per_hour': done / (duration / 3600.0) if duration > 0 else 0.0,
+            'completed_frac': done / (done + missed) if done + missed else float('nan'),
+            'mean_harvest_w': led['harvested_j'] / duration if duration > 0 else 0.0,
+            'storage_voltage_initial_v': float(self.storage_voltage_v[0]),
+            'storage_voltage_final_v': float(self.storage_voltage_v[-1]),
+            'storage_voltage_min_v': float(self.storage_voltage_v.min()),
+            'storage_voltage_max_v': float(self.storage_voltage_v.max()),
+            'final_soc_frac': float(self.soc_frac[-1]),
+            'closure_frac': led['residual_j'] / scale,
+        }
+        out.update(led)
+        return out
+
+
+def _as_1d(name: str, a: Any) -> np.ndarray:
+    arr = np.asarray(a, dtype=np.float64)
+    if arr.ndim != 1:
+        msg = f'{name} must be one-dimensional, got shape {arr.shape}'
+        raise ValueError(msg)
+    bad = np.flatnonzero(~np.isfinite(arr))
+    if bad.size:
+        msg = f'{name} has a non-finite value ({arr[bad[0]]}) at index {bad[0]}'
+        raise ValueError(msg)
+    return np.ascontiguousarray(arr)
+
+
+def run_budget(
+    t_s: np.ndarray,
+    power_w: np.ndarray,
+    params: SensorNodeParams | None = None,
+    *,
+    input_voltage_v: np.ndarray | None = None,
+) -> BudgetTrace:
+    """
+    Evaluate a node design on a harvested-power trace.
+
+    Parameters
+    ----------
+    t_s : array_like, shape (n,)
+        Strictly increasing sample times [s]; the run starts at ``t_s[0]``.
+    power_w : array_like, shape (n,)
+        Harvester power into its equivalent load, >= 0 [W]. Piecewise constant:
+        ``power_w[i]`` holds over ``[t_s[i], t_s[i+1])`` (the last value is unused).
+    params : SensorNodeParams, optional
+    input_voltage_v : array_like, shape (n,), optional
+        Harvester input voltage [V], held like ``power_w``; enables the input-voltage
+        thresholds of cold start and main charger.
+
+    Returns
+    -------
+    BudgetTrace
+        State at every ``t_s[i]``; identical to calling :meth:`SensorNodeBudget.step` with
+        ``dt = t_s[i] - t_s[i-1]`` and ``power_w[i-1]`` in turn.
+    """
+    params = _check_params(params)
+    t = _as_1d('t_s', t_s)
+    p = _as_1d('power_w', power_w)
+    if t.size == 0:
+        msg = 't_s is empty: need at least one sample'
+        raise ValueError(msg)
+    if p.shape != t.shape:
+        msg = f'power_w has shape {p.shape}, t_s has shape {t.shape}: they must match'
+        raise ValueError(msg)
+    steps = np.diff(t)
+    bad = np.flatnonzero(steps <= 0.0)
+    if bad.size:
+        i = int(bad[0])
+        msg = (
+            f't_s must be strictly increasing: t_s[{i + 1}] = {t[i + 1]} <= '
+            f't_s[{i}] = {t[i]}'
+        )
+        raise ValueError(msg)
+    neg = np.flatnonzero(p < 0.0)
+    if neg.size:
+        i = int(neg[0])
+        msg = f'power_w must be >= 0 W: power_w[{i}] = {p[i]}'
+        raise ValueError(msg)
+    if input_voltage_v is None:
+        vin = np.zeros_like(t)
+        has_vin = False
+    else:
+        vin = _as_1d('input_voltage_v', input_voltage_v)
+        if vin.shape != t.shape:
+            msg = f'input_voltage_v has shape {vin.shape}, t_s has shape {t.shape}'
+            raise ValueError(msg)
+        has_vin = True
+
+    pk = _pack(params)
+    st = _initial_state(pk, params)
+    st[_k.S_T] = t[0]
+    st[_k.S_NEXT_SAMPLE] += t[0]
+    n = t.size
+    out_v = np.empty(n)
+    out_soc = np.empty(n)
+    out_en = np.empty(n, dtype=np.bool_)
+    out_state = np.empty(n, dtype=np.int8)
+    out_done = np.empty(n, dtype=np.int64)
+    out_missed = np.empty(n, dtype=np.int64)
+    out_charging = np.empty(n, dtype=np.bool_)
+    _k.run_trace(st, *pk.args(), t, p, vin, has_vin, out_v, out_soc, out_en, out_state,
+                 out_done, out_missed, out_charging)
+    return BudgetTrace(
+        t_s=t,
+        power_w=p,
+        storage_voltage_v=out_v,
+        soc_frac=out_soc,
+        output_enabled=out_en,
+        load_state=out_state,
+        measurements_done=out_done,
+        measurements_missed=out_missed,
+        charging=out_charging,
+        ledger=_ledger(st),
+        uptime_s=float(st[_k.S_UPTIME]),
+        params=params,
+    )
+
+
+def load_trace_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """
+    Read a harvested-power trace.
+
+    The file is comma-separated with a header row naming at least ``t_s`` and ``power_w``
+    (optionally ``input_voltage_v``); lines starting with ``#`` are comments.
+
+    Returns
+    -------
+    t_s, power_w, input_voltage_v : ndarray, shape (n,)
+        ``input_voltage_v`` is ``None`` when the column is absent.
+
+    Raises
+    ------
+    ValueError
+        Missing file or columns, unparsable numbers, NaN, non-increasing time, negative power.
+    """
+    path = Path(path)
+    try:
+        lines = path.read_text().splitlines()
+    except OSError as exc:
+        msg = f'cannot read trace {path}: {exc.strerror or exc}'
+        raise ValueError(msg) from None
+    rows = [(i + 1, ln) for i, ln in enumerate(lines) if ln.strip() and not ln.startswith('#')]
+    if not rows:
+        msg = f'{path}: empty trace (expected a header with t_s,power_w)'
+        raise ValueError(msg)
+    header = [h.strip() for h in rows[0][1].split(',')]
+    missing = [c for c in ('t_s', 'power_w') if c not in header]
+    if missing:
+        msg = f'{path}: missing column(s) {missing}; header is {header}'
+        raise ValueError(msg)
+    cols = {'t_s': header.index('t_s'), 'power_w': header.index('power_w')}
+    if 'input_voltage_v' in header:
+        cols['input_voltage_v'] = header.index('input_voltage_v')
+    data = np.empty((len(rows) - 1, len(header)))
+    for r, (lineno, ln) in enumerate(rows[1:]):
+        fields = ln.split(',')
+        if len(fields) != len(header):
+            msg = f'{path}:{lineno}: {len(fields)} fields, header has {len(header)}'
+            raise ValueError(msg)
+        try:
+            data[r] = [float(f) for f in fields]
+        except ValueError:
+            msg = f'{path}:{lineno}: not a number in {ln!r}'
+            raise ValueError(msg) from None
+    if data.shape[0] == 0:
+        msg = f'{path}: no data rows'
+        raise ValueError(msg)
+    for name, c in cols.items():
+        bad = np.flatnonzero(~np.isfinite(data[:, c]))
+        if bad.size:
+            lineno = rows[1 + int(bad[0])][0]
+            msg = f'{path}:{lineno}: {name} is {data[bad[0], c]} (NaN/inf not allowed)'
+            raise ValueError(msg)
+    t = data[:, cols['t_s']].copy()
+    p = data[:, cols['power_w']].copy()
+    bad = np.flatnonzero(np.diff(t) <= 0.0)
+    if bad.size:
+        lineno = rows[2 + int(bad[0])][0]
+        msg = f'{path}:{lineno}: t_s is not strictly increasing ({t[bad[0] + 1]} after ' \
+              f'{t[bad[0]]})'
+        raise ValueError(msg)
+    neg = np.flatnonzero(p < 0.0)
+    if neg.size:
+        lineno = rows[1 + int(neg[0])][0]
+        msg = f'{path}:{lineno}: power_w = {p[neg[0]]} is negative'
+        raise ValueError(msg)
+    vin = data[:, cols['input_voltage_v']].copy() if 'input_voltage_v' in cols else None
+    return t, p, vin
+
+
+def synthetic_crane_trace(
+    duration_s: float = 4 * 3600.0,
+    dt_s: float = 1.0,
+    *,
+    seed: int = 1,
+    lift_s: tuple[float, float] = (20.0, 60.0),
+    break_s: tuple[float, float] = (60.0, 900.0),
+    burst_w: tuple[float, float] = (30e-6, 60e-6),
+    idle: tuple[float, float] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Synthetic crane duty cycle: harvest bursts during lifts, nothing during breaks.
+
+    Not a measurement: lift and break lengths are uniform random in ``lift_s`` and
+    ``break_s`` [s], each lift's power uniform in ``burst_w`` [W] with a 2 s ramp at both ends
+    (the hoist accelerating), and zero power while the hook stands still. ``idle = (start_s,
+    length_s)`` adds one long stop (a shift break) with no lifts.
+
+    Returns
+    -------
+    t_s, power_w : ndarray, shape (n,)
+    """
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, duration_s + 0.5 * dt_s, dt_s)
+    p = np.zeros_like(t)
+    t0 = float(rng.uniform(*break_s)) * 0.25
+    while t0 < duration_s:
+        if idle is not None and idle[0] <= t0 < idle[0] + idle[1]:
+            t0 = idle[0] + idle[1]
+        length = float(rng.uniform(*lift_s))
+        level = float(rng.uniform(*burst_w))
+        tau = t - t0
+        ramp = np.clip(np.minimum(tau, length - tau) / 2.0, 0.0, 1.0)
+        p = np.maximum(p, level * ramp)
+        t0 += length + float(rng.uniform(*break_s))
+    return t, p
