@@ -55,6 +55,7 @@ class SensorNode(Node):
         self.energy_seen_j = 0.0      # last cumulative value received
         self.pending_j = 0.0          # received but not yet applied
         self.rejected = 0
+        self.samples_seen = 0
         self.t_s: float | None = None
         self._hook_v: float | None = None
         self._hook_a = 0.0
@@ -73,6 +74,7 @@ class SensorNode(Node):
 
     def on_joint_state(self, msg: JointState) -> None:
         """Advance the budget to this stamp; publish measurements it completed."""
+        self.samples_seen += 1
         t_s, _, vel = conversions.joint_sample(msg, self.config.hook_joint)
         if not math.isfinite(t_s):
             return
@@ -98,14 +100,8 @@ class SensorNode(Node):
 
     def publish_battery(self) -> None:
         """Publish the storage state now."""
-        b = self.budget
-        st = self.node_params.storage
-        cap = getattr(st, 'capacitance_f', None) if getattr(st, 'kind', 'supercap') == \
-            'supercap' else None
-        self._pub_batt.publish(conversions.battery_state(
-            self.t_s or 0.0, voltage_v=b.storage_voltage_v, soc_frac=b.soc_frac,
-            capacitance_f=cap, v_max_v=self.node_params.pmic.v_ov_v, charging=b.charging,
-            output_enabled=b.output_enabled))
+        self._pub_batt.publish(conversions.battery_from_budget(
+            self.t_s or 0.0, self.budget, self.node_params))
 
     def _status(self) -> dict:
         b = self.budget

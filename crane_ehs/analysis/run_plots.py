@@ -1,0 +1,136 @@
+"""
+Plots of a chain run, read back from its bag: sheave speed, piezo voltage, stored energy and
+the sensor node's state (output enabled, cumulative measurements).
+
+Reading the recording rather than in-memory arrays means the figure shows exactly what a user
+replaying or opening the bag in Foxglove would see.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ['plot_run', 'read_run']
+
+_JS = '/crane/joint_states'
+
+
+def read_run(bag_dir: str | Path, *, max_points: int = 20000) -> dict[str, np.ndarray]:
+    """
+    Arrays from a chain bag (high-rate streams decimated to about ``max_points``).
+
+    Returns keys ``t_sheave_s``, ``sheave_rad_per_s``, ``t_u_s``, ``voltage_v``, ``t_e_s``,
+    ``energy_j``, ``t_batt_s``, ``storage_v``, ``batt_status``, ``t_meas_s``.
+    """
+    from crane_ehs.bag import BagReader
+
+    with BagReader(bag_dir) as r:
+        counts = {t: i.message_count for t, i in r.topics.items()}
+        out: dict[str, list[Any]] = {k: [] for k in (
+            't_sheave_s', 'sheave_rad_per_s', 't_u_s', 'voltage_v', 't_e_s', 'energy_j',
+            't_batt_s', 'storage_v', 'batt_status', 't_meas_s')}
+
+        def every(topic: str) -> int:
+            return max(1, counts.get(topic, 0) // max_points)
+
+        for topic, key_t, key_v in (('/crane/ehs/voltage', 't_u_s', 'voltage_v'),
+                                    ('/crane/ehs/energy', 't_e_s', 'energy_j')):
+            if topic not in r.topics:
+                continue
+            k = every(topic)
+            for i, (_, t_ns, msg) in enumerate(r.messages(topic, raw=True)):
+                if i % k == 0:
+                    out[key_t].append(t_ns * 1e-9)
+                    # std_msgs/Float64 CDR: 4-byte encapsulation header, then the double
+                    out[key_v].append(np.frombuffer(msg, '<f8', 1, 4)[0])
+        if _JS in r.topics:
+            k = every(_JS)
+            idx = None
+            for i, (_, t_ns, msg) in enumerate(r.messages(_JS)):
+                if i % k:
+                    continue
+                if idx is None:
+                    idx = list(msg.name).index('bottom_block_sheave')
+                out['t_sheave_s'].append(t_ns * 1e-9)
+                out['sheave_rad_per_s'].append(msg.velocity[idx])
+        if '/crane/sensor_node/battery' in r.topics:
+            for _, t_ns, msg in r.messages('/crane/sensor_node/battery'):
+                out['t_batt_s'].append(t_ns * 1e-9)
+                out['storage_v'].append(msg.voltage)
+                out['batt_status'].append(msg.power_supply_status)
+        if '/crane/sensor_node/hook_acceleration' in r.topics:
+            for _, t_ns, _msg in r.messages('/crane/sensor_node/hook_acceleration', raw=True):
+                out['t_meas_s'].append(t_ns * 1e-9)
+    return {k: np.asarray(v, dtype=float) for k, v in out.items()}
+
+
+def plot_run(bag_dir: str | Path, png: str | Path, *, config: Any = None) -> Path:
+    """
+    Write the four-panel run figure to ``png`` and return its path.
+
+    Parameters
+    ----------
+    bag_dir : path
+        The run's bag.
+    png : path
+        Output file.
+    config : ChainConfig, optional
+        Used for the storage capacitance (stored energy ½CV²) and the thresholds.
+    """
+    import matplotlib
+
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    d = read_run(bag_dir)
+    fig, ax = plt.subplots(4, 1, figsize=(10, 10), sharex=True)
+    ax[0].plot(d['t_sheave_s'], d['sheave_rad_per_s'], lw=0.8)
+    ax[0].set_ylabel('sheave speed\n[rad/s]')
+    ax[1].plot(d['t_u_s'], d['voltage_v'], lw=0.4, color='tab:orange')
+    ax[1].set_ylabel('piezo voltage\n[V]')
+    ax1b = ax[1].twinx()
+    ax1b.plot(d['t_e_s'], d['energy_j'] * 1e3, color='k', lw=1.0)
+    ax1b.set_ylabel('harvested [mJ]')
+    cap = None
+    if config is not None and config.sensor.storage.kind == 'supercap':
+        cap = config.sensor.storage.supercap.capacitance_f
+    if cap is not None:
+        ax[2].plot(d['t_batt_s'], 0.5 * cap * d['storage_v'] ** 2 * 1e3, color='tab:green')
+        ax[2].set_ylabel('stored energy\n½CV² [mJ]')
+    else:
+        ax[2].plot(d['t_batt_s'], d['storage_v'], color='tab:green')
+        ax[2].set_ylabel('storage voltage\n[V]')
+    ax2b = ax[2].twinx()
+    ax2b.plot(d['t_batt_s'], d['storage_v'], color='tab:green', lw=0.5, ls=':')
+    ax2b.set_ylabel('[V]')
+    if config is not None:
+        p = config.sensor.pmic
+        for v, lab in ((p.v_ok_high_v, 'VBAT_OK on'), (p.v_ok_low_v, 'VBAT_OK off')):
+            ax2b.axhline(v, color='grey', lw=0.6, ls='--')
+            ax2b.annotate(lab, (0.0, v), xycoords=('axes fraction', 'data'), fontsize=7,
+                          color='grey', va='bottom')
+    from sensor_msgs.msg import BatteryState
+
+    powered = np.isin(d['batt_status'], (BatteryState.POWER_SUPPLY_STATUS_DISCHARGING,
+                                         BatteryState.POWER_SUPPLY_STATUS_CHARGING))
+    ax[3].fill_between(d['t_batt_s'], 0, powered.astype(float), step='post', alpha=0.25,
+                       label='storage above VBAT_OK / charging')
+    ax[3].set_ylabel('node state')
+    ax3b = ax[3].twinx()
+    ax3b.plot(d['t_meas_s'], np.arange(1, d['t_meas_s'].size + 1), drawstyle='steps-post',
+              color='tab:red', label='measurements made')
+    ax3b.set_ylabel('measurements\n(cumulative)')
+    ax[3].legend(loc='upper left', fontsize=8)
+    ax3b.legend(loc='lower right', fontsize=8)
+    ax[3].set_xlabel('sim time [s]')
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.suptitle('crane_ehs run: hoist → M-EHS → sensor node')
+    fig.tight_layout()
+    png = Path(png)
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return png

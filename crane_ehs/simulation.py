@@ -1,0 +1,506 @@
+"""
+The whole chain — hoist, harvester, sensor node, recording — run two ways with one result.
+
+:class:`GraphRun`
+    All three nodes plus the recorder in this process on one executor (no launch), the hoist
+    stepped as fast as the consumers keep up. Every coupling sample is accounted for: the driver
+    waits until each subscriber has taken what was published, so nothing is dropped.
+:class:`OfflineRun`
+    The same cores chained directly, without DDS, for long scenarios (hours of operation). It
+    writes the same bag layout (topics, types, QoS metadata) with the high-rate streams
+    recorded at ``record_rate_hz``.
+
+Both produce a :class:`RunSummary` (energy harvested, mean and peak power, sensor uptime,
+measurements made and missed) and leave ``DIR/bag`` for plots and replay.
+
+Configuration: one ROS 2 parameter file (default the installed ``config/crane.yaml``) with
+sections ``/**/hoist_node``, ``/**/ehs_node`` and ``/**/sensor_node``; the nodes read it as
+``--params-file`` and the offline chain parses the same sections.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from crane_ehs import __version__
+from crane_ehs.core.budget import SensorNodeBudget, SensorNodeParams
+from crane_ehs.core.cycle import Scenario
+from crane_ehs.core.ehs import EhsParams, HarvesterStream
+from crane_ehs.core.hoist import HoistParams, HoistSimulator, JOINT_NAMES
+from crane_ehs.core.params import Params
+from crane_ehs.nodes.config import EhsNodeConfig, HoistNodeConfig, SensorNodeConfig
+from crane_ehs.resources import config_file
+
+__all__ = ['ChainConfig', 'GraphRun', 'OfflineRun', 'RunSummary', 'node_section']
+
+NAMESPACE = '/crane'
+
+
+def node_section(path: str | Path, node: str) -> dict[str, Any]:
+    """The ``ros__parameters`` of ``node`` in a ROS 2 parameter file (``{}`` if absent)."""
+    import yaml
+
+    data = yaml.safe_load(Path(path).read_text()) or {}
+    for key in (f'/**/{node}', f'{NAMESPACE}/{node}', f'/{node}', node, '/**'):
+        if key in data:
+            if key == '/**' and node not in ('*',):
+                continue
+            return dict((data[key] or {}).get('ros__parameters', {}))
+    return {}
+
+
+def _split(cls: type[Params], params: dict[str, Any], group: str, where: str):
+    params = dict(params)
+    sub = params.pop(group, {})
+    return cls.from_dict(params, where=where), sub
+
+
+@dataclasses.dataclass(frozen=True)
+class ChainConfig:
+    """Everything a chain run needs, parsed and validated from one parameter file."""
+
+    path: Path
+    hoist_node: HoistNodeConfig
+    hoist: HoistParams
+    ehs_node: EhsNodeConfig
+    ehs: EhsParams
+    sensor_node: SensorNodeConfig
+    sensor: SensorNodeParams
+    scenario: Scenario
+    scenario_path: Path
+
+    @classmethod
+    def load(cls, path: str | Path | None = None, *, scenario: str | Path | None = None,
+             duration_s: float | None = None) -> ChainConfig:
+        """Parse ``path`` (default ``config/crane.yaml``), optionally overriding scenario/duration."""
+        path = Path(path) if path else config_file('crane.yaml')
+        if not path.is_file():
+            msg = f'config file {path} does not exist'
+            raise ValueError(msg)
+        hn, hm = _split(HoistNodeConfig, node_section(path, 'hoist_node'), 'model',
+                        f'{path}:hoist_node')
+        en, em = _split(EhsNodeConfig, node_section(path, 'ehs_node'), 'harvester',
+                        f'{path}:ehs_node')
+        sn, sm = _split(SensorNodeConfig, node_section(path, 'sensor_node'), 'node',
+                        f'{path}:sensor_node')
+        if scenario is not None:
+            hn = hn.replace(scenario_file=str(scenario))
+        if duration_s is not None:
+            hn = hn.replace(duration_s=float(duration_s))
+        spath = Path(hn.scenario_file) if hn.scenario_file else \
+            config_file('scenarios/operating_cycle.yaml')
+        return cls(
+            path=path, hoist_node=hn,
+            hoist=HoistParams.from_dict(hm, where=f'{path}:hoist_node.model'),
+            ehs_node=en, ehs=EhsParams.from_dict(em, where=f'{path}:ehs_node.harvester'),
+            sensor_node=sn,
+            sensor=SensorNodeParams.from_dict(sm, where=f'{path}:sensor_node.node'),
+            scenario=Scenario.from_yaml(spath), scenario_path=spath,
+        )
+
+    @property
+    def duration_s(self) -> float:
+        """Sim time the run covers [s]."""
+        d = self.hoist_node.duration_s
+        return d if d > 0 else self.scenario.duration_s
+
+    def provenance(self) -> dict[str, str]:
+        """How the run was made, for the bag's custom_data / MCAP metadata."""
+        return {
+            'crane_ehs_version': __version__,
+            'config_file': str(self.path),
+            'scenario_file': str(self.scenario_path),
+            'duration_s': repr(self.duration_s),
+            'parameters': json.dumps({
+                'hoist_node': {**self.hoist_node.to_dict(), 'model': self.hoist.to_dict()},
+                'ehs_node': {**self.ehs_node.to_dict(), 'harvester': self.ehs.to_dict()},
+                'sensor_node': {**self.sensor_node.to_dict(), 'node': self.sensor.to_dict()},
+            }, sort_keys=True),
+            'scenario': json.dumps(self.scenario.to_dict(), sort_keys=True),
+        }
+
+
+@dataclasses.dataclass
+class RunSummary:
+    """What a chain run delivered. Energies [J], powers [W], times [s]."""
+
+    mode: str
+    sim_duration_s: float
+    wall_s: float
+    samples: int
+    energy_harvested_j: float
+    mean_power_w: float
+    peak_power_w: float
+    sensor_uptime_frac: float
+    measurements_done: int
+    measurements_missed: int
+    storage_voltage_end_v: float
+    samples_dropped: int
+    samples_rejected: int
+    bag: str
+    ledger: dict[str, float] = dataclasses.field(default_factory=dict)
+
+    @property
+    def real_time_factor(self) -> float:
+        """Sim seconds per wall second."""
+        return self.sim_duration_s / self.wall_s if self.wall_s > 0 else math.inf
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dict including the real-time factor."""
+        return {**dataclasses.asdict(self), 'real_time_factor': self.real_time_factor}
+
+    def text(self) -> str:
+        """Human-readable summary."""
+        hours = self.sim_duration_s / 3600.0
+        rate = self.measurements_done / hours if hours > 0 else 0.0
+        return '\n'.join([
+            f'mode                 {self.mode}',
+            f'sim time             {self.sim_duration_s:.1f} s in {self.wall_s:.1f} s wall '
+            f'({self.real_time_factor:.1f}x real time)',
+            f'energy harvested     {self.energy_harvested_j * 1e3:.4f} mJ',
+            f'mean / peak power    {self.mean_power_w * 1e6:.2f} uW / '
+            f'{self.peak_power_w * 1e6:.1f} uW',
+            f'sensor uptime        {100 * self.sensor_uptime_frac:.1f} % of the time',
+            f'measurements         {self.measurements_done} made ({rate:.1f}/h), '
+            f'{self.measurements_missed} missed',
+            f'storage at end       {self.storage_voltage_end_v:.3f} V',
+            f'coupling samples     {self.samples} published, {self.samples_dropped} dropped, '
+            f'{self.samples_rejected} rejected',
+            f'bag                  {self.bag}',
+        ])
+
+
+class _Uptime:
+    """Integrates the time the sensor node's output is enabled."""
+
+    def __init__(self) -> None:
+        self.on_s = 0.0
+        self.total_s = 0.0
+
+    def add(self, dt_s: float, enabled: bool) -> None:
+        self.total_s += dt_s
+        if enabled:
+            self.on_s += dt_s
+
+    @property
+    def frac(self) -> float:
+        return self.on_s / self.total_s if self.total_s > 0 else 0.0
+
+
+# ------------------------------------------------------------------------------------------
+# Offline chain
+# ------------------------------------------------------------------------------------------
+class OfflineRun:
+    """
+    Hoist → harvester → sensor budget without DDS, recorded to a bag.
+
+    Parameters
+    ----------
+    config : ChainConfig
+    out_dir : path
+        The bag goes to ``out_dir/bag``.
+    record_rate_hz : float
+        Rate at which ``joint_states``, ``/clock`` and ``ehs/*`` are recorded [Hz]; the
+        physics always runs at the hoist's ``publish_rate_hz``.
+    block_s : float
+        Sim time integrated per block [s] (memory vs call overhead).
+    """
+
+    def __init__(self, config: ChainConfig, out_dir: str | Path, *,
+                 record_rate_hz: float = 100.0, block_s: float = 1.0,
+                 progress: Callable[[float], None] | None = None):
+        rate = config.hoist_node.publish_rate_hz
+        if not (0 < record_rate_hz <= rate):
+            msg = (f'record_rate_hz = {record_rate_hz!r} is out of range; allowed: '
+                   f'(0, {rate:g}] Hz (the hoist publish rate)')
+            raise ValueError(msg)
+        self.config = config
+        self.out_dir = Path(out_dir)
+        self.record_every = max(1, int(round(rate / record_rate_hz)))
+        self.block_n = max(1, int(round(block_s * rate)))
+        self.progress = progress
+
+    def run(self) -> RunSummary:
+        """Run the chain and write the bag; return the summary."""
+        from crane_ehs import conversions
+        from crane_ehs.bag import BagWriter
+        from crane_ehs.cdr import JointStateEncoder, encode_clock, encode_float64
+
+        cfg = self.config
+        dt = 1.0 / cfg.hoist_node.publish_rate_hz
+        total_n = int(round(cfg.duration_s / dt))
+        hoist = HoistSimulator(cfg.hoist, cfg.scenario)
+        harvester = HarvesterStream(cfg.ehs)
+        budget = SensorNodeBudget(cfg.sensor)
+        joint = JOINT_NAMES.index(cfg.ehs_node.joint_name) \
+            if cfg.ehs_node.joint_name in JOINT_NAMES else None
+        if joint is None:
+            msg = (f'ehs_node.joint_name = {cfg.ehs_node.joint_name!r} is not a hoist joint; '
+                   f'hoist joints: {list(JOINT_NAMES)}')
+            raise ValueError(msg)
+        hook = JOINT_NAMES.index(cfg.sensor_node.hook_joint)
+        enc = JointStateEncoder(JOINT_NAMES)
+        uptime = _Uptime()
+        peak_w = 0.0
+        e_prev = 0.0
+        hook_v_prev = None
+        next_batt = 0.0
+        next_diag = cfg.sensor_node.diagnostics_period_s
+        bag_dir = self.out_dir / 'bag'
+        wall0 = time.perf_counter()
+        with BagWriter(bag_dir, custom_data=cfg.provenance(),
+                       metadata={'crane_ehs': cfg.provenance()}) as bag:
+            for topic, typ in _TOPICS:
+                bag.add_topic(topic, typ, offered_qos_profiles=_qos_for(topic))
+            done_n = 0
+            while done_n < total_n:
+                n = min(self.block_n, total_n - done_n)
+                s = hoist.advance(n, dt)
+                scale, off = cfg.ehs_node.angle_scale, cfg.ehs_node.angle_offset_rad
+                u, p, e = harvester.push_block(
+                    s.t_s, scale * s.joint_position[:, joint] + off,
+                    scale * s.joint_velocity[:, joint])
+                peak_w = max(peak_w, float(np.max(p)))
+                de = np.diff(e, prepend=e_prev)
+                e_prev = float(e[-1])
+                hook_v = s.joint_velocity[:, hook]
+                t_ns = np.round(s.t_s * 1e9).astype(np.int64)
+                meas_t, meas_a = [], []
+                for k in range(n):
+                    done = budget.step(dt, de[k] / dt)
+                    uptime.add(dt, budget.output_enabled)
+                    if done:
+                        hv_prev = hook_v[k - 1] if k else hook_v_prev
+                        a = (hook_v[k] - hv_prev) / dt if hv_prev is not None else 0.0
+                        meas_t.extend([int(t_ns[k])] * done)
+                        meas_a.extend([a] * done)
+                    tk = float(s.t_s[k])
+                    if tk >= next_batt:
+                        bag.write_message('/crane/sensor_node/battery',
+                                          conversions.battery_from_budget(tk, budget,
+                                                                          cfg.sensor),
+                                          int(t_ns[k]))
+                        next_batt = tk + cfg.sensor_node.battery_period_s
+                    if tk >= next_diag:
+                        bag.write_message('/diagnostics', conversions.diagnostic_array(tk, [
+                            _budget_status(budget)]), int(t_ns[k]))
+                        next_diag = tk + cfg.sensor_node.diagnostics_period_s
+                hook_v_prev = float(hook_v[-1])
+                sel = slice((-done_n) % self.record_every, n, self.record_every)
+                ts = t_ns[sel]
+                js = enc.encode(ts, s.joint_position[sel], s.joint_velocity[sel],
+                                s.joint_effort[sel])
+                clk = encode_clock(ts)
+                uu, pp, ee = encode_float64(u[sel]), encode_float64(p[sel]), \
+                    encode_float64(e[sel])
+                for i, tn in enumerate(ts.tolist()):
+                    bag.write('/clock', clk[i], tn)
+                    bag.write('/crane/joint_states', js[i], tn)
+                    bag.write('/crane/ehs/voltage', uu[i], tn)
+                    bag.write('/crane/ehs/power', pp[i], tn)
+                    bag.write('/crane/ehs/energy', ee[i], tn)
+                for tn, a in zip(meas_t, meas_a):
+                    bag.write_message('/crane/sensor_node/hook_acceleration',
+                                      conversions.hook_imu(tn * 1e-9, a), tn)
+                done_n += n
+                if self.progress:
+                    self.progress(done_n * dt)
+        wall = time.perf_counter() - wall0
+        return _summary('offline', cfg, wall, total_n, harvester.energy_j, peak_w, uptime,
+                        budget, 0, 0, bag_dir)
+
+
+def _budget_status(budget: SensorNodeBudget) -> dict[str, Any]:
+    return {
+        'name': 'sensor_node: energy budget',
+        'level': 0 if budget.output_enabled else 1,
+        'message': 'powered' if budget.output_enabled else 'output disabled (low storage)',
+        'values': {'storage_voltage_v': budget.storage_voltage_v,
+                   'measurements_done': budget.measurements_done,
+                   'measurements_missed': budget.measurements_missed},
+    }
+
+
+def _summary(mode, cfg, wall, samples, energy_j, peak_w, uptime, budget, dropped, rejected,
+             bag_dir) -> RunSummary:
+    dur = samples / cfg.hoist_node.publish_rate_hz
+    return RunSummary(
+        mode=mode, sim_duration_s=dur, wall_s=wall, samples=samples,
+        energy_harvested_j=float(energy_j), mean_power_w=float(energy_j) / dur if dur else 0.0,
+        peak_power_w=peak_w, sensor_uptime_frac=uptime.frac,
+        measurements_done=int(budget.measurements_done),
+        measurements_missed=int(budget.measurements_missed),
+        storage_voltage_end_v=float(budget.storage_voltage_v), samples_dropped=dropped,
+        samples_rejected=rejected, bag=str(bag_dir), ledger=dict(budget.ledger()))
+
+
+_TOPICS = [
+    ('/clock', 'rosgraph_msgs/msg/Clock'),
+    ('/crane/joint_states', 'sensor_msgs/msg/JointState'),
+    ('/crane/ehs/voltage', 'std_msgs/msg/Float64'),
+    ('/crane/ehs/power', 'std_msgs/msg/Float64'),
+    ('/crane/ehs/energy', 'std_msgs/msg/Float64'),
+    ('/crane/sensor_node/battery', 'sensor_msgs/msg/BatteryState'),
+    ('/crane/sensor_node/hook_acceleration', 'sensor_msgs/msg/Imu'),
+    ('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray'),
+]
+
+
+def _qos_for(topic: str):
+    """The QoS the graph's publishers offer on ``topic`` (recorded as rosbag2 does)."""
+    from rclpy.qos import QoSProfile
+
+    from crane_ehs.nodes.common import coupling_qos
+
+    if topic.startswith(('/crane/joint_states', '/crane/ehs/', '/crane/sensor_node/hook')):
+        return [coupling_qos()]
+    return [QoSProfile(depth=10)]
+
+
+# ------------------------------------------------------------------------------------------
+# In-process graph
+# ------------------------------------------------------------------------------------------
+class GraphRun:
+    """
+    hoist_node, ehs_node, sensor_node and the recorder on one executor in this process.
+
+    Parameters
+    ----------
+    config : ChainConfig
+    out_dir : path
+        The bag goes to ``out_dir/bag``.
+    executor : {'events', 'single'}
+        ``rclpy.experimental.EventsExecutor`` (default: lowest per-message cost) or
+        ``SingleThreadedExecutor``.
+    domain_id : int, optional
+        DDS domain (default: ``ROS_DOMAIN_ID`` or one derived from the pid).
+    record : bool
+        Run the recorder.
+    timeout_s : float
+        Longest wall time to wait for consumers to catch up before declaring samples dropped.
+    """
+
+    def __init__(self, config: ChainConfig, out_dir: str | Path, *, executor: str = 'events',
+                 domain_id: int | None = None, record: bool = True, timeout_s: float = 10.0,
+                 progress: Callable[[float], None] | None = None):
+        if executor not in ('events', 'single'):
+            msg = f"executor = {executor!r}; allowed: 'events', 'single'"
+            raise ValueError(msg)
+        self.config = config
+        self.out_dir = Path(out_dir)
+        self.executor_kind = executor
+        self.domain_id = domain_id
+        self.record = record
+        self.timeout_s = timeout_s
+        self.progress = progress
+
+    def run(self) -> RunSummary:
+        """Build the graph, step it to the end, finalise the bag; return the summary."""
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.parameter import Parameter
+
+        from crane_ehs.nodes.ehs_node import EhsNode
+        from crane_ehs.nodes.hoist_node import HoistNode
+        from crane_ehs.nodes.sensor_node import SensorNode
+        from crane_ehs.testing import isolated_domain_id
+
+        cfg = self.config
+        ctx = Context()
+        rclpy.init(context=ctx, domain_id=self.domain_id if self.domain_id is not None
+                   else isolated_domain_id())
+        if self.executor_kind == 'events':
+            from rclpy.experimental import EventsExecutor
+
+            ex = EventsExecutor(context=ctx)
+        else:
+            from rclpy.executors import SingleThreadedExecutor
+
+            ex = SingleThreadedExecutor(context=ctx)
+        common = dict(context=ctx, namespace=NAMESPACE, use_global_arguments=False,
+                      cli_args=['--ros-args', '--params-file', str(cfg.path)])
+        nodes = []
+        bag_dir = self.out_dir / 'bag'
+        try:
+            hoist = HoistNode(**common, parameter_overrides=[
+                Parameter('real_time_factor', value=0.0),
+                Parameter('scenario_file', value=str(cfg.scenario_path)),
+                Parameter('duration_s', value=float(cfg.duration_s))])
+            ehs = EhsNode(**common)
+            sensor = SensorNode(**common)
+            nodes = [hoist, ehs, sensor]
+            recorder = None
+            if self.record:
+                from crane_ehs.nodes.recorder import RecorderNode
+
+                recorder = RecorderNode(context=ctx, use_global_arguments=False,
+                                        parameter_overrides=[
+                                            Parameter('output', value=str(bag_dir)),
+                                            Parameter('topics', value=[t for t, _ in _TOPICS]),
+                                        ], custom_data=cfg.provenance())
+                nodes.append(recorder)
+            for n in nodes:
+                ex.add_node(n)
+            self._wait_matched(ex, hoist, ehs, sensor, recorder)
+            uptime = _Uptime()
+            peak_w = 0.0
+            dt = hoist.dt_s
+            wall0 = time.perf_counter()
+            while not hoist.done:
+                n = hoist.step()
+                target = hoist.published
+                deadline = time.monotonic() + self.timeout_s
+
+                def caught_up() -> bool:
+                    return ehs.gate.accepted + ehs.gate.rejected >= target and \
+                        sensor.samples_seen >= target and \
+                        (recorder is None or recorder.pending == 0)
+
+                while not caught_up():
+                    ex.spin_once(timeout_sec=0.05)
+                    if time.monotonic() > deadline:
+                        break
+                peak_w = max(peak_w, ehs.harvester.power_w)
+                uptime.add(n * dt, sensor.budget.output_enabled)
+                if self.progress:
+                    self.progress(hoist.sim.t_s)
+            wall = time.perf_counter() - wall0
+            dropped = hoist.published - (ehs.gate.accepted + ehs.gate.rejected)
+            summary = _summary('graph', cfg, wall, hoist.published, ehs.harvester.energy_j,
+                               peak_w, uptime, sensor.budget, dropped, ehs.gate.rejected,
+                               bag_dir)
+        finally:
+            for n in reversed(nodes):
+                finish = getattr(n, 'finish', None)
+                if finish:
+                    finish()
+                ex.remove_node(n)
+                n.destroy_node()
+            ctx.try_shutdown()
+        return summary
+
+    def _wait_matched(self, ex, hoist, ehs, sensor, recorder) -> None:
+        deadline = time.monotonic() + self.timeout_s
+        subs = 2 + (recorder is not None)
+
+        def ready() -> bool:
+            ok = hoist._pub_js.get_subscription_count() >= subs and \
+                ehs._pub_e.get_subscription_count() >= 1 + (recorder is not None)
+            if recorder is not None:
+                ok = ok and recorder.ready()
+            return ok
+
+        while not ready():
+            ex.spin_once(timeout_sec=0.05)
+            if time.monotonic() > deadline:
+                msg = 'the in-process graph did not connect within {:.0f} s'.format(
+                    self.timeout_s)
+                raise RuntimeError(msg)
+
