@@ -143,12 +143,21 @@ class Graph:
         self.executor.add_node(node)
         return node
 
-    def probe(self, topic: str, msg_type: Any, qos: QoSProfile | int = 1000) -> Probe:
-        """Subscribe a recording probe (on a helper node of the graph) to ``topic``."""
+    @property
+    def helper_node(self) -> Node:
+        """A plain node of this graph for the test's own publishers and subscriptions."""
         if self._probe_node is None:
             self._probe_node = self.add_node(
                 Node('test_probe', context=self.context, use_global_arguments=False))
-        return Probe(self._probe_node, topic, msg_type, qos)
+        return self._probe_node
+
+    def probe(self, topic: str, msg_type: Any, qos: QoSProfile | int = 1000) -> Probe:
+        """Subscribe a recording probe (on :attr:`helper_node`) to ``topic``."""
+        return Probe(self.helper_node, topic, msg_type, qos)
+
+    def publisher(self, topic: str, msg_type: Any, qos: QoSProfile | int = 1000) -> Any:
+        """A publisher on :attr:`helper_node` (RELIABLE, KEEP_LAST ``qos`` by default)."""
+        return self.helper_node.create_publisher(msg_type, topic, qos)
 
     def spin_once(self, timeout_s: float = 0.01) -> None:
         """Execute at most one ready callback, waiting up to ``timeout_s``."""

@@ -1,0 +1,3 @@
+"""Shared test configuration: the launch-free ROS harness fixtures."""
+
+pytest_plugins = ['crane_ehs.testing']
