@@ -232,8 +232,7 @@ class _McapFile:
                     return
             try:
                 it = self._reader.iter_messages(
-                    topics=topics, start_time=start_ns,
-                    end_time=None if end_ns is None else end_ns + 1, log_time_order=True)
+                    topics=topics, starting_at=start_ns, ending_at=end_ns, log_time_order=True)
                 for _schema, channel, m in it:
                     yield channel.id, m.log_time, m.publish_time, m.data
             except BagError:

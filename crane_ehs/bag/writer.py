@@ -209,7 +209,7 @@ class BagWriter:
         self._by_channel: dict[int, str] = {}
         self._channel_counts: dict[int, int] = {}
         self._start_ns: int | None = None
-        self._last_ns = -1
+        self._last_ns = 0  # also the lower bound of valid log times
         self._chunk_start_ns = -1
         self._chunk_bytes = 0
         self._chunk_messages = 0
@@ -328,14 +328,14 @@ class BagWriter:
         if type(log_time_ns) is not int:
             log_time_ns = self._as_ns('log_time_ns', log_time_ns)
         if log_time_ns < self._last_ns:
+            if log_time_ns < 0:
+                msg = f'log_time_ns = {log_time_ns} is outside [0, 2**63)'
+                raise ValueError(msg)
             if self.time_order == 'reject':
                 self.rejected_count += 1
                 return
             self.clamped_count += 1
             log_time_ns = self._last_ns
-        elif log_time_ns < 0:
-            msg = f'log_time_ns = {log_time_ns} is outside [0, 2**63)'
-            raise ValueError(msg)
         if publish_time_ns is None:
             publish_time_ns = log_time_ns
         elif type(publish_time_ns) is not int:
