@@ -17,7 +17,7 @@ pytest.importorskip('rclpy')
 from rclpy.serialization import serialize_message  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
-import _bag_samples as S  # noqa: E402
+import test_bag_samples as S  # noqa: E402
 
 from crane_ehs.bag import BagError, BagReader, BagWriter  # noqa: E402
 
@@ -121,11 +121,11 @@ def test_rosbags_reads_bare_mcap_and_metadata_fields(bag):
             assert c.ext.serialization_format == 'cdr'
             assert c.ext.offered_qos_profiles, c.topic
     # A bare file (rosbags reads its channels and statistics; it ignores the rosbag2 record,
-    # which test_mcap_records_are_as_rosbag2_writes_them checks).
+    # and the channels' topic_type_hash, both checked in
+    # test_mcap_records_are_as_rosbag2_writes_them).
     with Reader(path / 'roundtrip_0.mcap') as r:
         assert sum(1 for _ in r.messages()) == len(sched)
-        assert {c.topic: c.digest for c in r.connections} == {
-            t: _installed_hash(m) for t, m in S.TYPES.items()}
+        assert {c.topic: c.msgtype for c in r.connections} == S.TYPES
 
 
 def test_mcap_ros2_decoder_reads_every_message(bag):

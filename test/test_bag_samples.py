@@ -1,4 +1,4 @@
-"""Sample messages of every type the project publishes, for the bag tests (not a test file)."""
+"""Sample messages of every type the project publishes, shared by the bag tests (no tests)."""
 
 from __future__ import annotations
 
