@@ -1,0 +1,67 @@
+"""sensor_node: every harvested joule reaches the budget once; measurements only when powered."""
+
+import math
+
+import pytest
+
+pytest.importorskip('rclpy')
+
+from sensor_msgs.msg import BatteryState, Imu  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
+
+from crane_ehs import conversions  # noqa: E402
+from crane_ehs.nodes.sensor_node import SensorNode  # noqa: E402
+
+FAST = {'node.load.sample_period_s': 0.05, 'battery_period_s': 0.1}
+
+
+def _js(t, v):
+    return conversions.joint_state(t, ['bottom_block'], [0.0], [v], [0.0])
+
+
+def test_energy_reaches_budget_exactly_once_and_measurements_are_published(graph):
+    node = graph.add(SensorNode, params=FAST)
+    meas = graph.probe('/crane/sensor_node/hook_acceleration', Imu)
+    batt = graph.probe('/crane/sensor_node/battery', BatteryState, 10)
+    assert graph.spin_until(lambda: node._pub_meas.get_subscription_count() >= 1)
+    e, de, n = 0.0, 1e-7, 1000  # 100 uW for 1 s at 1 kHz
+    # Interleave the two streams in both orders: the budget must see each increment once.
+    for k in range(1, n + 1):
+        if k % 2:
+            e += de
+            node.on_energy(Float64(data=e))
+            node.on_joint_state(_js(k * 1e-3, 0.02 * k * 1e-3))
+        else:
+            node.on_joint_state(_js(k * 1e-3, 0.02 * k * 1e-3))
+            e += de
+            node.on_energy(Float64(data=e))
+    node.on_energy(Float64(data=math.nan))   # rejected, counted
+    node.on_energy(Float64(data=-1.0))       # rejected, counted
+    led = node.budget.ledger()
+    assert led['harvested_j'] + node.pending_j == pytest.approx(e, rel=1e-12)
+    assert node.pending_j <= de * 1.0000001
+    assert node.rejected == 2
+    done = node.budget.measurements_done
+    assert done == pytest.approx(1.0 / 0.05, abs=1)  # powered from the start (3.3 V)
+    assert graph.spin_until(lambda: len(meas.messages) >= done)
+    assert len(meas.messages) == done
+    # The hook accelerates at 0.02 m/s^2 in the test stream.
+    assert all(m.linear_acceleration.z == pytest.approx(0.02, rel=1e-6) for m in meas.messages)
+    assert graph.spin_until(lambda: len(batt.messages) >= 9)
+    b = batt.messages[-1]
+    assert 0.0 <= b.percentage <= 1.0 and b.voltage > 0.0
+    # C*V in A*h; BatteryState fields are float32
+    assert b.charge == pytest.approx(0.1 * b.voltage / 3600.0, rel=1e-6)
+
+
+def test_no_measurement_without_energy(graph):
+    node = graph.add(SensorNode, params={**FAST, 'node.storage.supercap.initial_voltage_v': 0.0})
+    meas = graph.probe('/crane/sensor_node/hook_acceleration', Imu)
+    for k in range(1, 2001):
+        node.on_joint_state(_js(k * 1e-3, 0.0))
+    assert node.budget.measurements_done == 0
+    assert node.budget.measurements_missed >= 30
+    assert not node.budget.output_enabled
+    graph.spin_until(lambda: False, timeout_s=0.2)
+    assert meas.messages == []
+    assert node._status()['level'] == 1
