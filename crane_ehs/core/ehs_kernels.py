@@ -1,0 +1,318 @@
+"""
+Compiled kernels of the streaming M-EHS integrator (used by :mod:`crane_ehs.core.ehs`).
+
+This module owns the numba code that advances the harvester state between two bottom-sheave
+samples: the cubic Hermite interpolation of the sheave angle, the crank-crosshead base
+acceleration and the classical RK4 sub-steps of
+
+.. math::
+
+    \\ddot x + 2h\\dot x + \\omega_0^2 x + \\sigma u + \\chi(x) = -\\ddot q_e, \\qquad
+    \\dot u = \\mu \\dot x - \\psi u, \\qquad \\dot E = u^2 / R_Z .
+
+Everything is packed in two flat float64 arrays so that one push costs one compiled call:
+
+- the coefficient vector ``coef`` (layout ``C_*`` below, built by
+  :func:`crane_ehs.core.ehs.kernel_coefficients`),
+- the state vector ``state`` (layout ``S_*`` below).
+
+Units are SI throughout: x [m], v [m/s], u [V], E [J], t [s], angles [rad].
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+# Coefficient vector layout.
+C_2H = 0            # 2 h = b_h / m_h                     [1/s]
+C_W02 = 1           # omega_0^2 = c_h / m_h               [1/s^2]
+C_SIGMA = 2         # sigma = k_P / m_h                   [m/(V s^2)]
+C_PSI = 3           # psi = 1 / (C_P R_Z)                 [1/s]
+C_MU = 4            # mu = k_P / C_P                      [V/m]
+C_K1 = 5            # c_h1 / m_h                          [1/s^2]
+C_K3 = 6            # c_h2 / m_h                          [1/(m^2 s^2)]
+C_K5 = 7            # c_h3 / m_h                          [1/(m^4 s^2)]
+C_R5 = 8            # crank radius R5                     [m]
+C_IWH = 9           # sheave-to-crank ratio i_wh          [-]
+C_RHO = 10          # R5 / l_e                            [-]
+C_INV_RZ = 11       # 1 / R_Z                             [1/ohm]
+C_MAX_SUB = 12      # largest sub-step                    [s]
+C_STEPS_REV = 13    # fewest RK4 steps per crank revolution [-]
+C_LIN = 14          # omega_0^2 + c_h1 / m_h              [1/s^2]
+C_INV_MAX_SUB = 15  # 1 / C_MAX_SUB                       [1/s]
+C_STEPS_PER_RAD = 16  # C_STEPS_REV i_wh / (2 pi): sub-steps per radian of sheave [1/rad]
+N_COEF = 17
+
+# State vector layout.
+S_T = 0             # time of the previous sample          [s]
+S_A = 1             # sheave angle at the previous sample  [rad]
+S_R = 2             # sheave rate at the previous sample   [rad/s]
+S_HAVE = 3          # 1.0 once a previous sample exists
+S_X = 4             # relative beam displacement x         [m]
+S_V = 5             # relative beam velocity               [m/s]
+S_U = 6             # piezo voltage                        [V]
+S_E = 7             # energy dissipated in R_Z             [J]
+S_COS = 8           # cos phi5 at the previous sample
+S_SIN = 9           # sin phi5 at the previous sample
+S_COUNT = 10        # samples since cos/sin were last computed from the absolute angle
+N_STATE = 11
+
+# Floating-point flags: contraction and reassociation for speed, but not 'nnan'/'ninf', so
+# the finiteness checks stay meaningful.
+_FM = {'contract'}
+
+# Samples between exact recomputations of cos/sin phi5.
+REANCHOR = 64.0
+
+# push() status codes (the Python wrapper turns them into ValueError).
+OK = 0
+ERR_NONFINITE = 1
+ERR_TIME = 2
+ERR_STATE = 3
+
+
+@numba.njit(cache=True, inline='always', fastmath=_FM)
+def _accel(c, x, v, u, qdd):
+    """Beam acceleration x'' [m/s^2] (x3, x5 as products: MODEL_NOTES 12)."""
+    x2 = x * x
+    # c[C_LIN] = omega_0^2 + c_h1/m_h: the beam and magnet linear terms in one product.
+    restoring = x * (c[C_LIN] + x2 * (c[C_K3] + c[C_K5] * x2))
+    return -c[C_2H] * v - restoring - c[C_SIGMA] * u - qdd
+
+
+@numba.njit(cache=True, inline='always')
+def _small_sincos(d):
+    """(cos d, sin d) by Taylor series; full double precision for |d| <= 0.5 rad."""
+    d2 = d * d
+    if abs(d) <= 0.1:
+        # Truncation error < d^10/10! < 3e-17 here.
+        c = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320))))
+        s = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
+            1.0 / 362880)))))
+        return c, s
+    c = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (
+        1.0 / 40320 + d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600 + d2 * (
+            -1.0 / 87178291200.0)))))))
+    s = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
+        1.0 / 362880 + d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800.0 + d2 * (
+            -1.0 / 1307674368000.0))))))))
+    return c, s
+
+
+@numba.njit(cache=True, inline='always')
+def _hermite(r0h, da, r1h, inv_h, s):
+    """
+    Offset, rate and acceleration of the cubic Hermite sheave angle at fraction ``s``.
+
+    phi4(s) = a0 + H10(s) r0 h + H01(s) (a1 - a0) + H11(s) r1 h; returns
+    (phi4(s) - a0 [rad], phi4' [rad/s], phi4'' [rad/s^2]).
+    """
+    s2 = s * s
+    s3 = s2 * s
+    off = (s3 - 2.0 * s2 + s) * r0h + (3.0 * s2 - 2.0 * s3) * da + (s3 - s2) * r1h
+    dphi = ((3.0 * s2 - 4.0 * s + 1.0) * r0h + (6.0 * s - 6.0 * s2) * da
+            + (3.0 * s2 - 2.0 * s) * r1h) * inv_h
+    ddphi = ((6.0 * s - 4.0) * r0h + (6.0 - 12.0 * s) * da + (6.0 * s - 2.0) * r1h) * (
+        inv_h * inv_h)
+    return off, dphi, ddphi
+
+
+@numba.njit(cache=True, inline='always')
+def _qdd(c, cp, sp, w4, a4):
+    """
+    Crank-crosshead base acceleration q_e'' [m/s^2] from cos/sin of phi5 and phi4', phi4''.
+
+    From Eq. 12 by the chain rule, phi5 = i_wh phi4:
+    q_e'' = R5 [(cos phi5 + rho cos 2 phi5) phi5'^2 + (sin phi5 + rho/2 sin 2 phi5) phi5''].
+    """
+    iwh = c[C_IWH]
+    w5 = iwh * w4
+    a5 = iwh * a4
+    rho = c[C_RHO]
+    c2 = 2.0 * cp * cp - 1.0
+    s2p = 2.0 * sp * cp
+    return c[C_R5] * ((cp + rho * c2) * w5 * w5 + (sp + 0.5 * rho * s2p) * a5)
+
+
+@numba.njit(cache=True, inline='always')
+def _rotate(c, cb, sb, a0, offb, off):
+    """cos/sin of phi5 at Hermite offset ``off`` given cos/sin ``cb, sb`` at offset ``offb``."""
+    d = c[C_IWH] * (off - offb)
+    if abs(d) <= 0.5:
+        cd, sd = _small_sincos(d)
+        return cb * cd - sb * sd, sb * cd + cb * sd
+    p5 = c[C_IWH] * (a0 + off)
+    return math.cos(p5), math.sin(p5)
+
+
+@numba.njit(cache=True, inline='always', fastmath=_FM)
+def _rk4(c, x, v, u, e, dt, q0, qm, q1):
+    """One classical RK4 step of (x, v, u, E) given q_e'' at t, t + dt/2 and t + dt."""
+    mu = c[C_MU]
+    psi = c[C_PSI]
+    g = c[C_INV_RZ]
+    k1x = v
+    k1v = _accel(c, x, v, u, q0)
+    k1u = mu * v - psi * u
+    k1e = g * u * u
+    x2 = x + 0.5 * dt * k1x
+    v2 = v + 0.5 * dt * k1v
+    u2 = u + 0.5 * dt * k1u
+    k2x = v2
+    k2v = _accel(c, x2, v2, u2, qm)
+    k2u = mu * v2 - psi * u2
+    k2e = g * u2 * u2
+    x3 = x + 0.5 * dt * k2x
+    v3 = v + 0.5 * dt * k2v
+    u3 = u + 0.5 * dt * k2u
+    k3x = v3
+    k3v = _accel(c, x3, v3, u3, qm)
+    k3u = mu * v3 - psi * u3
+    k3e = g * u3 * u3
+    x4 = x + dt * k3x
+    v4 = v + dt * k3v
+    u4 = u + dt * k3u
+    k4x = v4
+    k4v = _accel(c, x4, v4, u4, q1)
+    k4u = mu * v4 - psi * u4
+    k4e = g * u4 * u4
+    w = dt / 6.0
+    x += w * (k1x + 2.0 * k2x + 2.0 * k3x + k4x)
+    v += w * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+    u += w * (k1u + 2.0 * k2u + 2.0 * k3u + k4u)
+    e += w * (k1e + 2.0 * k2e + 2.0 * k3e + k4e)
+    return x, v, u, e
+
+
+@numba.njit(cache=True, fastmath=_FM)
+def advance(c, st, t1, a1, r1):
+    """
+    Integrate from the stored previous sample to (t1, a1, r1); update ``st`` in place.
+
+    Trigonometry: cos/sin of phi5 are carried along by exact rotations through small angles
+    (Taylor series) and recomputed from the absolute angle every ``REANCHOR`` samples, so a
+    sub-step costs no libm call; the drift between re-anchors is ~1e-14.
+
+    Parameters
+    ----------
+    c : ndarray, shape (N_COEF,)
+        Coefficient vector.
+    st : ndarray, shape (N_STATE,)
+        State vector, updated in place.
+    t1, a1, r1 : float
+        Sample time [s], sheave angle phi4 [rad], sheave rate [rad/s].
+
+    Returns
+    -------
+    int
+        ``OK``, ``ERR_NONFINITE`` (an input is NaN/inf), ``ERR_TIME`` (t1 not after the
+        previous sample) or ``ERR_STATE`` (the integration diverged; state left unchanged).
+    """
+    if not (math.isfinite(t1) and math.isfinite(a1) and math.isfinite(r1)):
+        return ERR_NONFINITE
+    if st[S_HAVE] == 0.0:
+        st[S_T] = t1
+        st[S_A] = a1
+        st[S_R] = r1
+        st[S_HAVE] = 1.0
+        st[S_COS] = math.cos(c[C_IWH] * a1)
+        st[S_SIN] = math.sin(c[C_IWH] * a1)
+        st[S_COUNT] = 0.0
+        return OK
+    t0 = st[S_T]
+    if not t1 > t0:
+        return ERR_TIME
+    a0 = st[S_A]
+    r0 = st[S_R]
+    h = t1 - t0
+    da = a1 - a0
+    # Sub-steps: bounded in time, and at least C_STEPS_REV per crank revolution. The slack
+    # keeps jitter in the sample times (1e-3 stored as 1.0000000000000009e-3) from doubling n.
+    need_t = h * c[C_INV_MAX_SUB]
+    need_a = max(abs(da), abs(r0) * h, abs(r1) * h) * c[C_STEPS_PER_RAD]
+    if need_t <= 1.000001 and need_a <= 1.000001:
+        n = 1
+    else:
+        n = max(math.ceil(need_t - 1e-6), math.ceil(need_a - 1e-6), 1)
+    r0h = r0 * h
+    r1h = r1 * h
+    inv_h = 1.0 / h
+    x = st[S_X]
+    v = st[S_V]
+    u = st[S_U]
+    e = st[S_E]
+    cb = st[S_COS]
+    sb = st[S_SIN]
+    _, w0, acc0 = _hermite(r0h, da, r1h, inv_h, 0.0)
+    q0 = _qdd(c, cb, sb, w0, acc0)
+    if n == 1:
+        # One sub-step per sample (the common case at >= 1 kHz): straight-line code.
+        offm, wm, accm = _hermite(r0h, da, r1h, inv_h, 0.5)
+        _, we, acce = _hermite(r0h, da, r1h, inv_h, 1.0)
+        cm, sm = _rotate(c, cb, sb, a0, 0.0, offm)
+        cb, sb = _rotate(c, cb, sb, a0, 0.0, da)
+        qm = _qdd(c, cm, sm, wm, accm)
+        q1 = _qdd(c, cb, sb, we, acce)
+        x, v, u, e = _rk4(c, x, v, u, e, h, q0, qm, q1)
+    else:
+        dt = h / n
+        inv_n = 1.0 / n
+        offb = 0.0
+        for k in range(n):
+            offm, wm, accm = _hermite(r0h, da, r1h, inv_h, (k + 0.5) * inv_n)
+            # The last sub-step ends at s = 1 exactly, so phi5 lands on i_wh a1.
+            se_ = 1.0 if k == n - 1 else (k + 1.0) * inv_n
+            offe, we, acce = _hermite(r0h, da, r1h, inv_h, se_)
+            cm, sm = _rotate(c, cb, sb, a0, offb, offm)
+            cb, sb = _rotate(c, cb, sb, a0, offb, offe)
+            qm = _qdd(c, cm, sm, wm, accm)
+            q1 = _qdd(c, cb, sb, we, acce)
+            x, v, u, e = _rk4(c, x, v, u, e, dt, q0, qm, q1)
+            q0 = q1
+            offb = offe
+    if not (math.isfinite(x) and math.isfinite(v) and math.isfinite(u) and math.isfinite(e)):
+        return ERR_STATE
+    count = st[S_COUNT] + 1.0
+    if count >= REANCHOR:
+        cb = math.cos(c[C_IWH] * a1)
+        sb = math.sin(c[C_IWH] * a1)
+        count = 0.0
+    st[S_X] = x
+    st[S_V] = v
+    st[S_U] = u
+    st[S_E] = e
+    st[S_T] = t1
+    st[S_A] = a1
+    st[S_R] = r1
+    st[S_COS] = cb
+    st[S_SIN] = sb
+    st[S_COUNT] = count
+    return OK
+
+
+@numba.njit(cache=True)
+def advance_block(c, st, t, a, r, out_u, out_e, out_x, out_v):
+    """
+    Feed samples ``t[i], a[i], r[i]`` in order, recording u, E, x, v after each.
+
+    Returns ``(status, index)``: the first failing sample's status and index, or ``(OK, n)``.
+    Outputs up to the failing sample are filled; the state stays at the last good sample.
+    """
+    n = t.shape[0]
+    for i in range(n):
+        status = advance(c, st, t[i], a[i], r[i])
+        if status != OK:
+            return status, i
+        out_u[i] = st[S_U]
+        out_e[i] = st[S_E]
+        out_x[i] = st[S_X]
+        out_v[i] = st[S_V]
+    return OK, n
+
+
+def new_state() -> np.ndarray:
+    """A zero state vector (beam at rest, no previous sample)."""
+    return np.zeros(N_STATE)
