@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import importlib
 import io
+import struct
 import warnings
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator
@@ -102,7 +103,7 @@ class _McapFile:
             raise BagError(msg) from None
         try:
             reader = SeekingReader(self._f, validate_crcs=True)
-        except (InvalidMagic, McapError, EOFError) as exc:
+        except (InvalidMagic, McapError, EOFError, struct.error) as exc:
             msg = f'{path}: not an MCAP file ({_describe(exc)})'
             raise BagError(msg) from None
         self.profile = ''
@@ -258,8 +259,6 @@ class _McapFile:
 
 def _looks_torn(exc: BaseException) -> bool:
     # A record cut short can surface as a struct/decoding error rather than EndOfFile.
-    import struct
-
     return isinstance(exc, (struct.error, io.UnsupportedOperation))
 
 

@@ -24,8 +24,10 @@ the file, so even an interrupted recording keeps them.
 
 Interruption
 ------------
-A chunk is closed and handed to the operating system at least every ``chunk_interval_s`` of
-log time and whenever it reaches ``chunk_size_bytes`` (and on :meth:`BagWriter.flush`).
+A chunk covers at most ``chunk_interval_s`` of log time: it is closed and handed to the
+operating system when a message arrives past that span, when it reaches ``chunk_size_bytes``,
+and on :meth:`BagWriter.flush` (the recorder node also calls it on a wall-clock timer, so a
+quiet topic or a stalled sim clock does not hold data back).
 ``metadata.yaml`` is written when the bag is opened and rewritten (atomically) after every
 flushed chunk and at close, so it always describes the data that is safely in the file. If the
 process is killed, at most the open chunk is lost; :class:`~crane_ehs.bag.BagReader` reads the
@@ -342,17 +344,20 @@ class BagWriter:
             publish_time_ns = self._as_ns('publish_time_ns', publish_time_ns)
         if self._closed:
             self._check_open()
-        self._mcap.add_message(channel_id, log_time_ns, data, publish_time_ns)
-        self._last_ns = log_time_ns
-        self._channel_counts[channel_id] += 1
         if self._chunk_messages == 0:
             self._chunk_start_ns = log_time_ns
             if self._start_ns is None:
                 self._start_ns = log_time_ns
+        elif log_time_ns - self._chunk_start_ns >= self.chunk_interval_ns:
+            # The open chunk spans a full interval: it goes to the file before this message.
+            self.flush()
+            self._chunk_start_ns = log_time_ns
+        self._mcap.add_message(channel_id, log_time_ns, data, publish_time_ns)
+        self._last_ns = log_time_ns
+        self._channel_counts[channel_id] += 1
         self._chunk_messages += 1
         self._chunk_bytes += len(data) + _MESSAGE_OVERHEAD
-        if (self._chunk_bytes >= self.chunk_size_bytes
-                or log_time_ns - self._chunk_start_ns >= self.chunk_interval_ns):
+        if self._chunk_bytes >= self.chunk_size_bytes:
             self.flush()
 
     def write_message(
@@ -378,6 +383,11 @@ class BagWriter:
     def message_count(self) -> int:
         """Messages written so far (including the open chunk)."""
         return sum(self._channel_counts.values())
+
+    @property
+    def flushed_count(self) -> int:
+        """Messages in closed chunks: what survives if the process is killed now."""
+        return sum(self._flushed[0].values())
 
     @property
     def counts(self) -> dict[str, int]:
@@ -427,6 +437,7 @@ class BagWriter:
         """
         if self._closed:
             return
+        self.flush()
         self._closed = True
         try:
             info = self._info(final=True)
