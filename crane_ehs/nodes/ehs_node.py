@@ -34,7 +34,20 @@ from crane_ehs.nodes._params import declare_params
 from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
 from crane_ehs.nodes.config import EhsNodeConfig
 
-__all__ = ['EhsNode', 'main']
+__all__ = ['EhsNode', 'TOPICS', 'main']
+
+#: (direction, topic, type, content) — the node's interface, also rendered into the README.
+TOPICS = [
+    ('sub', 'joint_states (parameter joint_states_topic)', 'sensor_msgs/msg/JointState',
+     'sheave angle [rad] and rate [rad/s] of joint `joint_name`, header stamp = sample time. '
+     'RELIABLE, depth queue_depth'),
+    ('pub', 'ehs/voltage', 'std_msgs/msg/Float64', 'piezo voltage u [V]'),
+    ('pub', 'ehs/power', 'std_msgs/msg/Float64', 'power into the load resistance u²/R_Z [W]'),
+    ('pub', 'ehs/energy', 'std_msgs/msg/Float64', 'cumulative harvested energy [J]'),
+    ('pub', '/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray',
+     'accepted / rejected samples by cause (nonfinite, duplicate stamp, reordered stamp, '
+     'missing joint), resyncs after gaps, harvester state'),
+]
 
 
 class EhsNode(Node):

@@ -34,7 +34,19 @@ from crane_ehs.nodes._params import ConfigError, declare_params
 from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
 from crane_ehs.nodes.config import HoistNodeConfig
 
-__all__ = ['HoistNode', 'main']
+__all__ = ['HoistNode', 'TOPICS', 'main']
+
+#: (direction, topic, type, content) — the node's interface, also rendered into the README.
+TOPICS = [
+    ('pub', '/clock', 'rosgraph_msgs/msg/Clock', 'sim time [s] (this node owns it)'),
+    ('pub', 'joint_states', 'sensor_msgs/msg/JointState',
+     'every hoist DOF as a joint, stamped with sim time: rotational joints rad, rad/s, N·m; '
+     'linear joints m, m/s, N (load and bottom block up, girder and drum axle down); '
+     '`bottom_block_sheave` drives the harvester. RELIABLE, depth 1000'),
+    ('pub', '/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray',
+     'sim time, scenario phase, samples published, model real-time factor, energy-ledger '
+     'residual'),
+]
 
 
 def load_scenario(path: str) -> Scenario:

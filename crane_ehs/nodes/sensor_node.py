@@ -34,7 +34,22 @@ from crane_ehs.nodes._params import declare_params
 from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
 from crane_ehs.nodes.config import SensorNodeConfig
 
-__all__ = ['SensorNode', 'main']
+__all__ = ['SensorNode', 'TOPICS', 'main']
+
+#: (direction, topic, type, content) — the node's interface, also rendered into the README.
+TOPICS = [
+    ('sub', 'ehs/energy (parameter energy_topic)', 'std_msgs/msg/Float64',
+     'cumulative harvested energy [J]; increments feed the budget'),
+    ('sub', 'joint_states (parameter joint_states_topic)', 'sensor_msgs/msg/JointState',
+     'time base (stamps) and the hook velocity the sensor differentiates'),
+    ('pub', 'sensor_node/battery', 'sensor_msgs/msg/BatteryState',
+     'storage voltage [V], charge and capacity [A·h], percentage [0–1], charging status'),
+    ('pub', 'sensor_node/hook_acceleration', 'sensor_msgs/msg/Imu',
+     'hook vertical acceleration [m/s², +z up], one message per measurement the node had the '
+     'energy to make'),
+    ('pub', '/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray',
+     'measurements made and missed, output state, energy account [J]'),
+]
 
 
 class SensorNode(Node):

@@ -1,0 +1,127 @@
+"""
+Generate the README's node reference from the code, so it cannot drift.
+
+Every node module exposes ``TOPICS`` (direction, topic, type, content) and declares its
+parameters from documented dataclasses; this module renders both as Markdown tables and
+replaces the block between ``<!-- nodes:begin -->`` and ``<!-- nodes:end -->`` in README.md.
+
+``python -m crane_ehs.docgen README.md`` rewrites the block; ``--check`` exits 1 if it is
+stale (``test/test_readme.py`` runs the check).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from pathlib import Path
+
+from crane_ehs.core.params import describe
+
+__all__ = ['node_reference', 'update_readme']
+
+BEGIN, END = '<!-- nodes:begin -->', '<!-- nodes:end -->'
+
+#: (executable, module, [(parameter prefix, dataclass path)])
+NODES = [
+    ('hoist_node', 'crane_ehs.nodes.hoist_node',
+     [('', 'crane_ehs.nodes.config:HoistNodeConfig'),
+      ('model.', 'crane_ehs.core.hoist:HoistParams')]),
+    ('ehs_node', 'crane_ehs.nodes.ehs_node',
+     [('', 'crane_ehs.nodes.config:EhsNodeConfig'),
+      ('harvester.', 'crane_ehs.core.ehs:EhsParams')]),
+    ('sensor_node', 'crane_ehs.nodes.sensor_node',
+     [('', 'crane_ehs.nodes.config:SensorNodeConfig'),
+      ('node.', 'crane_ehs.core.budget:SensorNodeParams')]),
+    ('recorder', 'crane_ehs.nodes.recorder', []),
+    ('replay', 'crane_ehs.nodes.replay', []),
+]
+
+
+def _load(path: str):
+    mod, _, name = path.partition(':')
+    return getattr(importlib.import_module(mod), name)
+
+
+def _fmt_default(v) -> str:
+    if isinstance(v, tuple):
+        if len(v) > 6:
+            return '[' + ', '.join(f'{x:g}' for x in v[:4]) + f', … ({len(v)} values)]'
+        return '[' + ', '.join(f'{x:g}' if isinstance(x, float) else str(x) for x in v) + ']'
+    if isinstance(v, float):
+        return f'{v:g}'
+    if isinstance(v, str):
+        return repr(v) if v else "''"
+    return str(v)
+
+
+def _esc(text: str) -> str:
+    return text.replace('|', '\\|')
+
+
+def node_reference() -> str:
+    """Markdown for every node: topics (with types and units) and parameters."""
+    out: list[str] = []
+    for exe, module_name, groups in NODES:
+        mod = importlib.import_module(module_name)
+        out.append(f'### `{exe}`\n')
+        doc = (mod.__doc__ or '').strip().splitlines()
+        if doc:
+            out.append(doc[0].replace(f'``{exe}``: ', '').strip() + '\n')
+        topics = getattr(mod, 'TOPICS', [])
+        if topics:
+            out.append('| | topic | type | content |')
+            out.append('|---|---|---|---|')
+            for direction, topic, typ, content in topics:
+                arrow = 'publishes' if direction == 'pub' else 'subscribes'
+                out.append(f'| {arrow} | `{topic}` | `{typ}` | {_esc(content)} |')
+            out.append('')
+        param_groups = list(groups) + [(p, c) for p, c in getattr(mod, 'PARAMETER_GROUPS', [])]
+        rows = []
+        for prefix, cls_path in param_groups:
+            cls = _load(cls_path) if isinstance(cls_path, str) else cls_path
+            for r in describe(cls):
+                rows.append((prefix + r['name'], r))
+        if rows:
+            out.append('| parameter | default | unit | allowed | description |')
+            out.append('|---|---|---|---|---|')
+            for name, r in rows:
+                out.append(f'| `{name}` | {_esc(_fmt_default(r["default"]))} | {r["unit"]} | '
+                           f'{_esc(r["range"])} | {_esc(r["description"])} |')
+            out.append('')
+    return '\n'.join(out).rstrip() + '\n'
+
+
+def update_readme(path: str | Path, *, check: bool = False) -> bool:
+    """Rewrite (or, with ``check``, compare) the generated block; return True if current."""
+    path = Path(path)
+    text = path.read_text()
+    if BEGIN not in text or END not in text:
+        msg = f'{path}: markers {BEGIN} / {END} not found'
+        raise ValueError(msg)
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    new = f'{head}{BEGIN}\n{node_reference()}{END}{tail}'
+    if new == text:
+        return True
+    if not check:
+        path.write_text(new)
+    return False
+
+
+def main(argv: list[str] | None = None) -> int:
+    """CLI: ``python -m crane_ehs.docgen README.md [--check]``."""
+    ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
+    ap.add_argument('readme')
+    ap.add_argument('--check', action='store_true')
+    a = ap.parse_args(argv)
+    ok = update_readme(a.readme, check=a.check)
+    if a.check and not ok:
+        print(f'{a.readme}: node reference is stale; run python -m crane_ehs.docgen '
+              f'{a.readme}', file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,138 @@
+"""
+The ROS 2 workspace path: ``colcon build`` installs an ament_python package that
+``ament_index_python`` finds, with executables in ``lib/crane_ehs`` (where ``ros2 run`` looks)
+and the parameter files in ``share/crane_ehs/config``. One executable is started the way
+``ros2 run`` would start it and must come up, publish, and shut down cleanly on SIGINT.
+"""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+NODES = ['hoist_node', 'ehs_node', 'sensor_node', 'recorder', 'replay']
+
+
+def test_package_xml_declares_runtime_dependencies():
+    root = ET.parse(REPO / 'package.xml').getroot()
+    assert root.get('format') == '3'
+    assert root.findtext('name') == 'crane_ehs'
+    deps = {e.text for e in root.findall('exec_depend')}
+    for d in ('rclpy', 'std_msgs', 'sensor_msgs', 'rosgraph_msgs', 'diagnostic_msgs',
+              'python3-numpy', 'python3-scipy', 'python3-mcap'):
+        assert d in deps, d
+    assert root.find('export/build_type').text == 'ament_python'
+
+
+@pytest.fixture(scope='module')
+def colcon_install(tmp_path_factory):
+    colcon = Path(sys.executable).with_name('colcon')
+    if not colcon.exists():
+        pytest.skip('colcon is not installed in this environment')
+    ws = tmp_path_factory.mktemp('ws')
+    out = subprocess.run(
+        [str(colcon), '--log-base', str(ws / 'log'), 'build', '--base-paths', str(REPO),
+         '--build-base', str(ws / 'build'), '--install-base', str(ws / 'install')],
+        cwd=ws, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    return ws / 'install'
+
+
+def _ros_env(install: Path) -> dict:
+    env = dict(os.environ)
+    prefix = install / 'crane_ehs'
+    env['AMENT_PREFIX_PATH'] = os.pathsep.join(
+        [str(prefix)] + [p for p in env.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p])
+    site = next(prefix.glob('lib/python3*/site-packages'))
+    env['PYTHONPATH'] = os.pathsep.join([str(site), env.get('PYTHONPATH', '')])
+    return env
+
+
+def test_ament_index_finds_executables_and_config(colcon_install):
+    env = _ros_env(colcon_install)
+    probe = (
+        'from ament_index_python.packages import get_package_prefix, '
+        'get_package_share_directory\n'
+        'print(get_package_prefix("crane_ehs")); print(get_package_share_directory("crane_ehs"))'
+    )
+    out = subprocess.run([sys.executable, '-c', probe], env=env, capture_output=True,
+                         text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    prefix, share = (Path(p) for p in out.stdout.split())
+    assert prefix == colcon_install / 'crane_ehs'
+    for node in NODES:
+        exe = prefix / 'lib' / 'crane_ehs' / node
+        assert exe.is_file() and os.access(exe, os.X_OK), exe
+    assert (share / 'config' / 'crane.yaml').is_file()
+    assert (share / 'config' / 'scenarios' / 'operating_cycle.yaml').is_file()
+    assert (share / 'package.xml').is_file()
+
+
+def test_installed_executable_runs_like_ros2_run(colcon_install, tmp_path):
+    """Start lib/crane_ehs/hoist_node with the installed params file; see it publish; SIGINT."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from sensor_msgs.msg import JointState
+
+    from crane_ehs.nodes.common import coupling_qos
+    from crane_ehs.testing import isolated_domain_id
+
+    env = _ros_env(colcon_install)
+    env['ROS_DOMAIN_ID'] = str(isolated_domain_id())
+    prefix = colcon_install / 'crane_ehs'
+    share = prefix / 'share' / 'crane_ehs'
+    exe = prefix / 'lib' / 'crane_ehs' / 'hoist_node'
+    proc = subprocess.Popen(
+        [str(exe), '--ros-args', '--params-file', str(share / 'config' / 'crane.yaml'),
+         '-r', '__ns:=/crane', '-p', 'real_time_factor:=5.0'],
+        env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
+    got = []
+    try:
+        node = Node('layout_probe', context=ctx)
+        node.create_subscription(JointState, '/crane/joint_states', got.append, coupling_qos())
+        ex = SingleThreadedExecutor(context=ctx)
+        ex.add_node(node)
+        deadline = time.monotonic() + 60.0
+        while len(got) < 20 and time.monotonic() < deadline and proc.poll() is None:
+            ex.spin_once(timeout_sec=0.1)
+        assert len(got) >= 20, proc.stderr.read() if proc.poll() is not None else 'no data'
+        assert 'bottom_block_sheave' in got[0].name
+        stamps = [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in got]
+        assert all(b > a for a, b in zip(stamps, stamps[1:]))
+    finally:
+        proc.send_signal(signal.SIGINT)
+        try:
+            rc = proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            rc = None
+        ex.shutdown()
+        node.destroy_node()
+        ctx.try_shutdown()
+    assert rc == 0, proc.stderr.read()
+
+
+def test_bad_parameter_stops_startup_with_a_clear_message(colcon_install):
+    env = _ros_env(colcon_install)
+    exe = colcon_install / 'crane_ehs' / 'lib' / 'crane_ehs' / 'ehs_node'
+    out = subprocess.run([str(exe), '--ros-args', '-p', 'max_gap_s:=-1.0'], env=env,
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2
+    assert 'max_gap_s = -1.0 is out of range; allowed: (0, inf) s' in out.stderr
+    assert 'Traceback' not in out.stderr
+
+
+def test_colcon_is_available_for_the_suite():
+    # The workspace path is part of the product: make a missing colcon visible, not skipped.
+    assert shutil.which('colcon', path=str(Path(sys.executable).parent)) is not None
