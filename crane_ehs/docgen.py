@@ -13,12 +13,13 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import math
 import sys
 from pathlib import Path
 
 from crane_ehs.core.params import describe
 
-__all__ = ['node_reference', 'update_readme']
+__all__ = ['node_reference', 'params_file', 'update_readme']
 
 BEGIN, END = '<!-- nodes:begin -->', '<!-- nodes:end -->'
 
@@ -92,6 +93,70 @@ def node_reference() -> str:
     return '\n'.join(out).rstrip() + '\n'
 
 
+def _yaml_value(v) -> str:
+    if isinstance(v, bool):
+        return 'true' if v else 'false'
+    if isinstance(v, float):
+        # YAML 1.1 (PyYAML) and rcl read a double only with a '.' in the mantissa.
+        if math.isinf(v):
+            return '.inf' if v > 0 else '-.inf'
+        mant, e, exp = repr(v).partition('e')
+        if '.' not in mant:
+            mant += '.0'
+        return mant + (e + exp if e else '')
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, (tuple, list)):
+        return '[' + ', '.join(_yaml_value(x) for x in v) + ']'
+    if isinstance(v, str):
+        return "''" if not v else repr(v)
+    return str(v)
+
+
+def params_file() -> str:
+    """
+    The default ROS 2 parameter file for the three chain nodes (``config/crane.yaml``).
+
+    Keys ``/**/<node>`` match the node in any namespace. Every value is the dataclass
+    default; comments give unit, allowed range and description. Doubles always carry a
+    decimal point (Jazzy rejects ``2000`` for a double parameter).
+    """
+    out = [
+        '# crane_ehs: parameters of hoist_node, ehs_node and sensor_node (ROS 2 parameter file).',
+        '# Generated from the parameter dataclasses by `python -m crane_ehs.docgen --config '
+        'config/crane.yaml`;',
+        '# every value is the documented default (the paper\'s tables for the physics).',
+        '#   ros2 run crane_ehs <node> --ros-args --params-file <share>/config/crane.yaml',
+        '#   crane-ehs simulate --config FILE   (a copy of this file, edited)',
+    ]
+    for exe, _module, groups in NODES:
+        if not groups:
+            continue
+        out += ['', f'/**/{exe}:', '  ros__parameters:']
+        for prefix, cls_path in groups:
+            cls = _load(cls_path)
+            defaults = cls().to_flat()
+            opened: list[str] = []
+            base = prefix.rstrip('.').split('.') if prefix else []
+            for r in describe(cls):
+                parts = base + r['name'].split('.')
+                groups_path, leaf = parts[:-1], parts[-1]
+                common = 0
+                while common < min(len(opened), len(groups_path)) and \
+                        opened[common] == groups_path[common]:
+                    common += 1
+                opened = opened[:common]
+                for g in groups_path[common:]:
+                    out.append('    ' + '  ' * len(opened) + f'{g}:')
+                    opened.append(g)
+                ind = '    ' + '  ' * len(opened)
+                unit = f' [{r["unit"]}]' if r['unit'] and r['unit'] not in ('enum', 'bool') \
+                    else ''
+                out.append(f'{ind}# {r["description"]}{unit}; allowed {r["range"]}')
+                out.append(f'{ind}{leaf}: {_yaml_value(defaults[r["name"]])}')
+    return '\n'.join(out) + '\n'
+
+
 def update_readme(path: str | Path, *, check: bool = False) -> bool:
     """Rewrite (or, with ``check``, compare) the generated block; return True if current."""
     path = Path(path)
@@ -112,9 +177,14 @@ def update_readme(path: str | Path, *, check: bool = False) -> bool:
 def main(argv: list[str] | None = None) -> int:
     """CLI: ``python -m crane_ehs.docgen README.md [--check]``."""
     ap = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
-    ap.add_argument('readme')
+    ap.add_argument('readme', nargs='?')
     ap.add_argument('--check', action='store_true')
+    ap.add_argument('--config', metavar='FILE', help='write the default parameter file')
     a = ap.parse_args(argv)
+    if a.config:
+        Path(a.config).write_text(params_file())
+    if not a.readme:
+        return 0
     ok = update_readme(a.readme, check=a.check)
     if a.check and not ok:
         print(f'{a.readme}: node reference is stale; run python -m crane_ehs.docgen '

@@ -106,10 +106,10 @@ class ChainConfig:
         )
 
     @property
-    def duration_s(self) -> float:
-        """Sim time the run covers [s]."""
+    def duration_s(self) -> float | None:
+        """Sim time the run covers [s]; ``None``: until the scenario's last phase ends."""
         d = self.hoist_node.duration_s
-        return d if d > 0 else self.scenario.duration_s
+        return d if d > 0 else None
 
     def provenance(self) -> dict[str, str]:
         """How the run was made, for the bag's custom_data / MCAP metadata."""
@@ -117,7 +117,7 @@ class ChainConfig:
             'crane_ehs_version': __version__,
             'config_file': str(self.path),
             'scenario_file': str(self.scenario_path),
-            'duration_s': repr(self.duration_s),
+            'duration_s': repr(self.duration_s or 'scenario'),
             'parameters': json.dumps({
                 'hoist_node': {**self.hoist_node.to_dict(), 'model': self.hoist.to_dict()},
                 'ehs_node': {**self.ehs_node.to_dict(), 'harvester': self.ehs.to_dict()},
@@ -235,8 +235,9 @@ class OfflineRun:
 
         cfg = self.config
         dt = 1.0 / cfg.hoist_node.publish_rate_hz
-        total_n = int(round(cfg.duration_s / dt))
+        total_n = int(round(cfg.duration_s / dt)) if cfg.duration_s else None
         hoist = HoistSimulator(cfg.hoist, cfg.scenario)
+        last_phase = len(hoist.phase_sequence) - 1
         harvester = HarvesterStream(cfg.ehs)
         budget = SensorNodeBudget(cfg.sensor)
         joint = JOINT_NAMES.index(cfg.ehs_node.joint_name) \
@@ -260,8 +261,9 @@ class OfflineRun:
             for topic, typ in _TOPICS:
                 bag.add_topic(topic, typ, offered_qos_profiles=_qos_for(topic))
             done_n = 0
-            while done_n < total_n:
-                n = min(self.block_n, total_n - done_n)
+            while (done_n < total_n) if total_n is not None else \
+                    (hoist.phase_index < last_phase):
+                n = self.block_n if total_n is None else min(self.block_n, total_n - done_n)
                 s = hoist.advance(n, dt)
                 scale, off = cfg.ehs_node.angle_scale, cfg.ehs_node.angle_offset_rad
                 u, p, e = harvester.push_block(
@@ -272,48 +274,49 @@ class OfflineRun:
                 e_prev = float(e[-1])
                 hook_v = s.joint_velocity[:, hook]
                 t_ns = np.round(s.t_s * 1e9).astype(np.int64)
-                meas_t, meas_a = [], []
+                sparse: list[tuple[int, str, Any]] = []   # (t_ns, topic, message)
                 for k in range(n):
                     done = budget.step(dt, de[k] / dt)
                     uptime.add(dt, budget.output_enabled)
+                    tk = float(s.t_s[k])
                     if done:
                         hv_prev = hook_v[k - 1] if k else hook_v_prev
                         a = (hook_v[k] - hv_prev) / dt if hv_prev is not None else 0.0
-                        meas_t.extend([int(t_ns[k])] * done)
-                        meas_a.extend([a] * done)
-                    tk = float(s.t_s[k])
+                        sparse += [(int(t_ns[k]), '/crane/sensor_node/hook_acceleration',
+                                    conversions.hook_imu(tk, a))] * done
                     if tk >= next_batt:
-                        bag.write_message('/crane/sensor_node/battery',
-                                          conversions.battery_from_budget(tk, budget,
-                                                                          cfg.sensor),
-                                          int(t_ns[k]))
+                        sparse.append((int(t_ns[k]), '/crane/sensor_node/battery',
+                                       conversions.battery_from_budget(tk, budget,
+                                                                       cfg.sensor)))
                         next_batt = tk + cfg.sensor_node.battery_period_s
                     if tk >= next_diag:
-                        bag.write_message('/diagnostics', conversions.diagnostic_array(tk, [
-                            _budget_status(budget)]), int(t_ns[k]))
+                        sparse.append((int(t_ns[k]), '/diagnostics', conversions.diagnostic_array(
+                            tk, [_budget_status(budget)])))
                         next_diag = tk + cfg.sensor_node.diagnostics_period_s
                 hook_v_prev = float(hook_v[-1])
                 sel = slice((-done_n) % self.record_every, n, self.record_every)
-                ts = t_ns[sel]
-                js = enc.encode(ts, s.joint_position[sel], s.joint_velocity[sel],
+                ts = t_ns[sel].tolist()
+                js = enc.encode(t_ns[sel], s.joint_position[sel], s.joint_velocity[sel],
                                 s.joint_effort[sel])
-                clk = encode_clock(ts)
-                uu, pp, ee = encode_float64(u[sel]), encode_float64(p[sel]), \
-                    encode_float64(e[sel])
-                for i, tn in enumerate(ts.tolist()):
-                    bag.write('/clock', clk[i], tn)
-                    bag.write('/crane/joint_states', js[i], tn)
-                    bag.write('/crane/ehs/voltage', uu[i], tn)
-                    bag.write('/crane/ehs/power', pp[i], tn)
-                    bag.write('/crane/ehs/energy', ee[i], tn)
-                for tn, a in zip(meas_t, meas_a):
-                    bag.write_message('/crane/sensor_node/hook_acceleration',
-                                      conversions.hook_imu(tn * 1e-9, a), tn)
+                streams = [('/clock', encode_clock(t_ns[sel])), ('/crane/joint_states', js),
+                           ('/crane/ehs/voltage', encode_float64(u[sel])),
+                           ('/crane/ehs/power', encode_float64(p[sel])),
+                           ('/crane/ehs/energy', encode_float64(e[sel]))]
+                j = 0
+                for i, tn in enumerate(ts):
+                    # Interleave the sparse messages so log time never decreases.
+                    while j < len(sparse) and sparse[j][0] <= tn:
+                        bag.write_message(sparse[j][1], sparse[j][2], sparse[j][0])
+                        j += 1
+                    for topic, blobs in streams:
+                        bag.write(topic, blobs[i], tn)
+                for tn, topic, msg in sparse[j:]:
+                    bag.write_message(topic, msg, tn)
                 done_n += n
                 if self.progress:
                     self.progress(done_n * dt)
         wall = time.perf_counter() - wall0
-        return _summary('offline', cfg, wall, total_n, harvester.energy_j, peak_w, uptime,
+        return _summary('offline', cfg, wall, done_n, harvester.energy_j, peak_w, uptime,
                         budget, 0, 0, bag_dir)
 
 
@@ -432,7 +435,7 @@ class GraphRun:
             hoist = HoistNode(**common, parameter_overrides=[
                 Parameter('real_time_factor', value=0.0),
                 Parameter('scenario_file', value=str(cfg.scenario_path)),
-                Parameter('duration_s', value=float(cfg.duration_s))])
+                Parameter('duration_s', value=float(cfg.duration_s or 0.0))])
             ehs = EhsNode(**common)
             sensor = SensorNode(**common)
             nodes = [hoist, ehs, sensor]

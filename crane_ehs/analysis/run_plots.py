@@ -97,21 +97,17 @@ def plot_run(bag_dir: str | Path, png: str | Path, *, config: Any = None) -> Pat
     cap = None
     if config is not None and config.sensor.storage.kind == 'supercap':
         cap = config.sensor.storage.supercap.capacitance_f
-    if cap is not None:
-        ax[2].plot(d['t_batt_s'], 0.5 * cap * d['storage_v'] ** 2 * 1e3, color='tab:green')
-        ax[2].set_ylabel('stored energy\n½CV² [mJ]')
+    v = d['storage_v']
+    if cap is not None and v.size:
+        # The change is what matters: a few mJ on top of hundreds stored.
+        ax[2].plot(d['t_batt_s'], 0.5 * cap * (v ** 2 - v[0] ** 2) * 1e3, color='tab:green')
+        ax[2].set_ylabel('stored energy\nchange ½C(V²−V₀²) [mJ]')
+        ax2b = ax[2].twinx()
+        ax2b.plot(d['t_batt_s'], v, color='tab:gray', lw=0.6, ls=':')
+        ax2b.set_ylabel('storage [V] (dotted)')
     else:
-        ax[2].plot(d['t_batt_s'], d['storage_v'], color='tab:green')
+        ax[2].plot(d['t_batt_s'], v, color='tab:green')
         ax[2].set_ylabel('storage voltage\n[V]')
-    ax2b = ax[2].twinx()
-    ax2b.plot(d['t_batt_s'], d['storage_v'], color='tab:green', lw=0.5, ls=':')
-    ax2b.set_ylabel('[V]')
-    if config is not None:
-        p = config.sensor.pmic
-        for v, lab in ((p.v_ok_high_v, 'VBAT_OK on'), (p.v_ok_low_v, 'VBAT_OK off')):
-            ax2b.axhline(v, color='grey', lw=0.6, ls='--')
-            ax2b.annotate(lab, (0.0, v), xycoords=('axes fraction', 'data'), fontsize=7,
-                          color='grey', va='bottom')
     from sensor_msgs.msg import BatteryState
 
     powered = np.isin(d['batt_status'], (BatteryState.POWER_SUPPLY_STATUS_DISCHARGING,

@@ -59,8 +59,10 @@ def run(args: argparse.Namespace) -> int:
             raise ValueError(msg)
         shutil.rmtree(bag)
     out.mkdir(parents=True, exist_ok=True)
-    bar = tqdm(total=round(cfg.duration_s, 3), unit='sim s', disable=args.quiet,
-               bar_format='{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]')
+    total = round(cfg.duration_s, 3) if cfg.duration_s else None
+    bar = tqdm(total=total, unit='sim s', disable=args.quiet,
+               bar_format='{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]'
+               if total else '{n:.1f} sim s [{elapsed}, {rate_fmt}]')
 
     def progress(t_s: float) -> None:
         bar.update(round(t_s, 3) - bar.n)

@@ -69,8 +69,7 @@ class HoistNode(Node):
         self.scenario = load_scenario(self.config.scenario_file)
         self.sim = HoistSimulator(self.model_params, self.scenario)
         self.dt_s = 1.0 / self.config.publish_rate_hz
-        self.end_s = (self.config.duration_s if self.config.duration_s > 0
-                      else self.scenario.duration_s)
+        self.end_s = self.config.duration_s if self.config.duration_s > 0 else math.inf
         self.published = 0
         self._names = list(JOINT_NAMES)
         self._pub_js = self.create_publisher(JointState, 'joint_states', coupling_qos())
@@ -83,13 +82,18 @@ class HoistNode(Node):
 
     @property
     def done(self) -> bool:
-        """True once the configured duration (or the scenario) has been published."""
+        """True once ``duration_s`` has been published, or (duration 0) the scenario ended."""
+        if math.isinf(self.end_s):
+            return self.sim.phase_index == len(self.sim.phase_sequence) - 1
         return self.sim.t_s >= self.end_s - 0.5 * self.dt_s
 
     def step(self, n_samples: int | None = None) -> int:
         """Integrate and publish up to ``n_samples`` (default ``block_size``); return count."""
         n = self.config.block_size if n_samples is None else n_samples
-        n = min(n, int(round((self.end_s - self.sim.t_s) / self.dt_s)))
+        if self.done:
+            return 0
+        if not math.isinf(self.end_s):
+            n = min(n, int(round((self.end_s - self.sim.t_s) / self.dt_s)))
         if n <= 0:
             return 0
         w0 = time.perf_counter()
