@@ -19,7 +19,7 @@ import yaml
 
 pytest.importorskip('rclpy')
 
-from crane_ehs.bag import BagError, BagReader, BagWarning, BagWriter  # noqa: E402
+from crane_ehs.bag import BagError, BagReader, BagWarning, BagWriter
 
 # A writer process: 1 ms of log time per Float64 message, a chunk every 20 ms of log time; it
 # prints the number of messages safely flushed each time a chunk is closed.

@@ -74,14 +74,14 @@ def test_loop_repeats_with_continuous_wall_time():
 
 
 def test_empty_source_finishes_even_with_loop():
-    s = ReplayScheduler(lambda: [], loop=True, clock=FakeClock())
+    s = ReplayScheduler(list, loop=True, clock=FakeClock())
     assert s.ready() == [] and s.finished
 
 
 @pytest.mark.parametrize('rate', [0.0, -1.0, float('inf'), float('nan'), True, '2'])
 def test_bad_rate_is_a_value_error_naming_it(rate):
     with pytest.raises(ValueError, match='rate'):
-        ReplayScheduler(lambda: [], rate=rate)
+        ReplayScheduler(list, rate=rate)
 
 
 @settings(max_examples=60, deadline=None)

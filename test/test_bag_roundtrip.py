@@ -14,12 +14,12 @@ import pytest
 import yaml
 
 pytest.importorskip('rclpy')
-from rclpy.serialization import serialize_message  # noqa: E402
+from rclpy.serialization import serialize_message
 
 sys.path.insert(0, str(Path(__file__).parent))
-import test_bag_samples as S  # noqa: E402
+import test_bag_samples as S
 
-from crane_ehs.bag import BagError, BagReader, BagWriter  # noqa: E402
+from crane_ehs.bag import BagError, BagReader, BagWriter
 
 SEP = '=' * 80
 PRIMITIVES = {'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16', 'uint16',

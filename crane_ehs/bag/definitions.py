@@ -98,7 +98,7 @@ def _candidate_prefixes() -> list[Path]:
     return prefixes
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def find_share(package: str) -> Path:
     """
     Locate ``share/<package>`` of an installed interface package.
@@ -123,7 +123,7 @@ def find_share(package: str) -> Path:
             from ament_index_python.packages import get_package_share_directory
 
             return Path(get_package_share_directory(package))
-        except Exception:  # noqa: BLE001 - fall through to the prefix search
+        except Exception:  # noqa: BLE001, S110 - fall through to the prefix search
             pass
     for prefix in _candidate_prefixes():
         share = prefix / 'share' / package
@@ -208,7 +208,7 @@ def type_hash(msg_type: str) -> str:
     return ''
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def message_definition(msg_type: str) -> MessageDefinition:
     """
     The schema text, encoding and type hash rosbag2 would store for ``msg_type``.

@@ -29,8 +29,9 @@ the MCAP ``rosbag2`` metadata record under ``serialized_metadata``.
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import yaml
 

@@ -25,7 +25,8 @@ the policies spelled as rmw's lower-case strings and durations as ``{sec, nsec}`
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Mapping
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 import yaml
 

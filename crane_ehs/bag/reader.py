@@ -27,8 +27,9 @@ import importlib
 import io
 import struct
 import warnings
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any
 
 import yaml
 
@@ -97,7 +98,7 @@ class _McapFile:
         self.metadata: dict[str, dict[str, str]] = {}
         try:
             self._size = path.stat().st_size
-            self._f = open(path, 'rb')
+            self._f = open(path, 'rb')  # noqa: SIM115 - held for the reader's lifetime
         except OSError as exc:
             msg = f'{path}: cannot open: {exc.strerror or exc}'
             raise BagError(msg) from None
@@ -118,9 +119,7 @@ class _McapFile:
             summary = reader.get_summary()
         except Exception:  # noqa: BLE001 - no valid footer: an unfinished file, scanned below
             summary = None
-        if summary is not None and summary.statistics is not None and summary.chunk_indexes:
-            self._from_summary(reader, summary)
-        elif summary is not None and summary.statistics is not None \
+        if summary is not None and summary.statistics is not None and summary.chunk_indexes or summary is not None and summary.statistics is not None \
                 and summary.statistics.message_count == 0:
             self._from_summary(reader, summary)
         else:
@@ -475,7 +474,7 @@ class BagReader:
         for f in self._files:
             f.close()
 
-    def __enter__(self) -> BagReader:
+    def __enter__(self) -> BagReader:  # noqa: PYI034 - Self needs Python 3.11
         return self
 
     def __exit__(self, *exc: object) -> None:

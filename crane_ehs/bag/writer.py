@@ -47,8 +47,9 @@ import importlib.metadata
 import shutil
 import warnings
 import weakref
+from collections.abc import Iterable, Mapping
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any
 
 from . import qos as _qos
 from .definitions import message_definition, split_type
@@ -82,12 +83,12 @@ def _check_str_map(name: str, value: Mapping[str, Any] | None) -> dict[str, str]
         return {}
     if not isinstance(value, Mapping):
         msg = f'{name} must be a mapping of str to str, got {type(value).__name__}'
-        raise ValueError(msg)
+        raise ValueError(msg)  # noqa: TRY004 - bad input is a ValueError in this project
     out = {}
     for k, v in value.items():
         if not isinstance(k, str) or not isinstance(v, str):
             msg = f'{name}[{k!r}] = {v!r}: keys and values must be str'
-            raise ValueError(msg)
+            raise ValueError(msg)  # noqa: TRY004
         out[k] = v
     return out
 
@@ -185,7 +186,7 @@ class BagWriter:
             self.path.mkdir(parents=True, exist_ok=True)
             self.file_name = f'{self.path.name}_0.mcap'
             self.file_path = self.path / self.file_name
-            self._stream = open(self.file_path, 'wb')
+            self._stream = open(self.file_path, 'wb')  # noqa: SIM115 - closed in close()
         except OSError as exc:
             msg = f'{self.path}: cannot create bag: {exc.strerror or exc}'
             raise BagError(msg) from None
@@ -201,7 +202,7 @@ class BagWriter:
             self._mcap.add_metadata(name, record)
 
         self.compression = compression
-        self.chunk_interval_ns = int(round(interval * 1e9))
+        self.chunk_interval_ns = round(interval * 1e9)
         self.chunk_size_bytes = chunk_size_bytes
         self.time_order = time_order
         self._schemas: dict[str, int] = {}
@@ -465,7 +466,7 @@ class BagWriter:
             msg = f'{self.file_path}: bag is closed'
             raise BagError(msg)
 
-    def __enter__(self) -> BagWriter:
+    def __enter__(self) -> BagWriter:  # noqa: PYI034 - Self needs Python 3.11
         return self
 
     def __exit__(self, *exc: object) -> None:
