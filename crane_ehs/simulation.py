@@ -392,7 +392,7 @@ class GraphRun:
 
     def __init__(self, config: ChainConfig, out_dir: str | Path, *, executor: str = 'events',
                  domain_id: int | None = None, record: bool = True, timeout_s: float = 10.0,
-                 progress: Callable[[float], None] | None = None):
+                 progress: Callable[[float], None] | None = None, clock_every_n: int = 10):
         if executor not in ('events', 'single'):
             msg = f"executor = {executor!r}; allowed: 'events', 'single'"
             raise ValueError(msg)
@@ -403,6 +403,7 @@ class GraphRun:
         self.record = record
         self.timeout_s = timeout_s
         self.progress = progress
+        self.clock_every_n = clock_every_n
 
     def run(self) -> RunSummary:
         """Build the graph, step it to the end, finalise the bag; return the summary."""
@@ -413,7 +414,7 @@ class GraphRun:
         from crane_ehs.nodes.ehs_node import EhsNode
         from crane_ehs.nodes.hoist_node import HoistNode
         from crane_ehs.nodes.sensor_node import SensorNode
-        from crane_ehs.testing import isolated_domain_id
+        from crane_ehs.nodes.common import isolated_domain_id
 
         cfg = self.config
         ctx = Context()
@@ -434,6 +435,9 @@ class GraphRun:
         try:
             hoist = HoistNode(**common, parameter_overrides=[
                 Parameter('real_time_factor', value=0.0),
+                # The chain integrates by stamps; /clock is for tools (and the bag), so 100 Hz
+                # of sim time is plenty and saves a fifth of the messages.
+                Parameter('clock_every_n', value=self.clock_every_n),
                 Parameter('scenario_file', value=str(cfg.scenario_path)),
                 Parameter('duration_s', value=float(cfg.duration_s or 0.0))])
             ehs = EhsNode(**common)
@@ -462,7 +466,7 @@ class GraphRun:
                 deadline = time.monotonic() + self.timeout_s
 
                 def caught_up() -> bool:
-                    return ehs.gate.accepted + ehs.gate.rejected >= target and \
+                    return ehs.gate.seen >= target and \
                         sensor.samples_seen >= target and \
                         (recorder is None or recorder.pending == 0)
 
@@ -475,7 +479,7 @@ class GraphRun:
                 if self.progress:
                     self.progress(hoist.sim.t_s)
             wall = time.perf_counter() - wall0
-            dropped = hoist.published - (ehs.gate.accepted + ehs.gate.rejected)
+            dropped = hoist.published - ehs.gate.seen
             summary = _summary('graph', cfg, wall, hoist.published, ehs.harvester.energy_j,
                                peak_w, uptime, sensor.budget, dropped, ehs.gate.rejected,
                                bag_dir)

@@ -25,7 +25,6 @@ process id when ``ROS_DOMAIN_ID`` is unset.
 
 from __future__ import annotations
 
-import os
 import time
 from pathlib import Path
 from typing import Any, Callable, Iterable, TypeVar
@@ -37,22 +36,11 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 
+from crane_ehs.nodes.common import isolated_domain_id
+
 __all__ = ['Graph', 'Probe', 'config_path', 'isolated_domain_id', 'make_node', 'wait_for']
 
 N = TypeVar('N', bound=Node)
-
-
-def isolated_domain_id() -> int:
-    """
-    DDS domain for this test run: ``ROS_DOMAIN_ID`` if set, else one derived from the pid.
-
-    Domains 0–101 and 215–232 are valid for Fast DDS on Linux without port clashes; the
-    derived value stays in 110–209.
-    """
-    env = os.environ.get('ROS_DOMAIN_ID')
-    if env:
-        return int(env)
-    return 110 + os.getpid() % 100
 
 
 def config_path(name: str = 'crane.yaml') -> Path:

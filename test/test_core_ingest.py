@@ -28,7 +28,7 @@ def test_sequence_with_every_defect_counts_exactly():
         'rejected_duplicate_stamp': 1, 'rejected_reordered_stamp': 1,
         'rejected_missing_joint': 1,
     }
-    assert g.rejected == 5 and g.accepted == 5
+    assert g.rejected == 5 and g.accepted == 5 and g.seen == len(seq)
     assert g.last_t_s == 0.201
 
 

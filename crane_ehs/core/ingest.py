@@ -44,6 +44,8 @@ class SampleGate:
 
     max_gap_s: float = 0.1
     last_t_s: float | None = None
+    #: Samples classified so far (accepted or not).
+    seen: int = 0
     counts: dict[str, int] = dataclasses.field(
         default_factory=lambda: {v.value: 0 for v in Verdict}
     )
@@ -79,6 +81,7 @@ class SampleGate:
         else:
             verdict = Verdict.ACCEPT
         self.counts[verdict.value] += 1
+        self.seen += 1
         if verdict in (Verdict.ACCEPT, Verdict.RESYNC):
             self.last_t_s = t_s
         return verdict

@@ -5,6 +5,7 @@ and a small periodic-diagnostics helper keyed to sim time.
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import Any, Callable
 
@@ -16,7 +17,18 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from crane_ehs import conversions
 from crane_ehs.nodes._params import ConfigError
 
-__all__ = ['DiagnosticsTimer', 'coupling_qos', 'run_node']
+__all__ = ['DiagnosticsTimer', 'coupling_qos', 'isolated_domain_id', 'run_node']
+
+
+def isolated_domain_id() -> int:
+    """
+    DDS domain for an isolated in-process graph: ``ROS_DOMAIN_ID`` if set, else one derived
+    from the process id (110–209, clear of the common 0–101 range used by live robots).
+    """
+    env = os.environ.get('ROS_DOMAIN_ID')
+    if env:
+        return int(env)
+    return 110 + os.getpid() % 100
 
 
 def coupling_qos(depth: int = 1000) -> QoSProfile:
