@@ -86,6 +86,7 @@ LOAD_STATES = ('off', 'sleep', 'measure', 'transmit')
 OFF, SLEEP, MEASURE, TRANSMIT = 0, 1, 2, 3
 
 _T_EPS = 1e-9  # [s] events closer than this are simultaneous
+_V_FLOOR = 0.1  # [V] lowest voltage used for the charging current through the ESR
 
 
 @numba.njit(cache=True)
@@ -201,7 +202,10 @@ def _terminal_current(p_net, v, r):
             return -1.0 if p_net < 0.0 else 0.0
         return abs(p_net) / v
     if p_net > 0.0:
-        return 2.0 * p_net / (v + math.sqrt(v * v + 4.0 * r * p_net))
+        # Charging an empty element: with V frozen at 0 all power would go into R forever;
+        # the floor stands for the voltage the element reaches within the substep.
+        vc = max(v, _V_FLOOR)
+        return 2.0 * p_net / (vc + math.sqrt(vc * vc + 4.0 * r * p_net))
     disc = v * v + 4.0 * r * p_net
     if disc < 0.0 or v <= 0.0:
         return -1.0
@@ -378,7 +382,7 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
             take = min(deficit, quiescent)
             quiescent -= take
             deficit -= take
-            if deficit > 0.0 and p_draw > 0.0:
+            if deficit > 0.0 and p_draw * h > 0.0:
                 frac = min(deficit / (p_draw * h), 1.0)
                 conv -= frac * (p_draw - p_load) * h
                 delivered -= frac * p_load * h
