@@ -23,8 +23,9 @@ simulator's sample instants: a phase ends at the first sample at or after its co
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from crane_ehs.core.params import Params, load_yaml_section, param
 
@@ -115,7 +116,7 @@ class Scenario:
     def __post_init__(self) -> None:
         if not isinstance(self.name, str):
             msg = f'Scenario.name = {self.name!r}: expected a string'
-            raise ValueError(msg)
+            raise ValueError(msg)  # noqa: TRY004 (project convention: ValueError)
         phases = tuple(self.phases)
         if not phases:
             msg = 'Scenario.phases is empty; allowed: a list of at least one phase'
@@ -123,7 +124,7 @@ class Scenario:
         for i, ph in enumerate(phases):
             if not isinstance(ph, Phase):
                 msg = f'Scenario.phases[{i}] = {ph!r}: expected a Phase'
-                raise ValueError(msg)
+                raise ValueError(msg)  # noqa: TRY004 (project convention: ValueError)
         object.__setattr__(self, 'phases', phases)
         if isinstance(self.cycles, bool) or not isinstance(self.cycles, int) or self.cycles < 1:
             msg = f'Scenario.cycles = {self.cycles!r} is out of range; allowed: integer >= 1'
@@ -147,7 +148,7 @@ class Scenario:
         """
         if not isinstance(data, Mapping):
             msg = f'{where}: expected a mapping with name, cycles, phases; got {data!r}'
-            raise ValueError(msg)
+            raise ValueError(msg)  # noqa: TRY004 (project convention: ValueError)
         data = dict(data)
         if 'scenario' in data and len(data) == 1:
             data = dict(data['scenario'])
@@ -165,7 +166,7 @@ class Scenario:
             sub = f'{where}.phases[{i}]'
             if not isinstance(item, Mapping):
                 msg = f'{sub} = {item!r}: expected a mapping'
-                raise ValueError(msg)
+                raise ValueError(msg)  # noqa: TRY004 (project convention: ValueError)
             item = dict(item)
             # YAML 1.1 reads bare off/on as booleans; accept them for motor and brake.
             for key in ('motor', 'brake'):

@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -268,23 +268,21 @@ def _rk4_amplification(z: np.ndarray) -> np.ndarray:
     return np.abs(1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0))))
 
 
-def rk4_stable_step_s(params: HoistParams) -> float:
-    """
-    Largest RK4 step [s] for which every eigenvalue of the linearized model is stable.
-
-    The Jacobian is taken (central differences of the compiled right-hand side) in the
-    stiffest configuration: ropes taut under the static load, the load pressed into the
-    ground, the drum brake engaged. Returns the largest ``h`` with ``|R(h lambda)| <= 1`` for
-    all eigenvalues, ``R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24``.
-    """
+def _jacobian_spectrum(params: HoistParams, free_length_m: float) -> np.ndarray:
+    """Eigenvalues of the dynamic part of the Jacobian in the stiffest configuration."""
     st, ro = params.structure, params.ropes
     p = hk.pack_params(params)
     ctrl = _ctrl_for(Phase(motor='off', brake='on', end='never'), 0.0, 1.0)
     ctrl[hk.C_ON] = 1.0
     x = np.zeros(hk.N_STATE)
-    c_rope = ro.stiffness_factor * ro.e_rope_pa * ro.area_m2 / ro.initial_length_m
-    stretch = 0.5 * st.m_load_kg * st.g_m_per_s2 / c_rope
-    x[hk.I_POS + hk.J_DRUM] = 2.0 * stretch / st.r_drum_m
+    _, k2 = ro.length_factors
+    # Both ropes taut by a small stretch at free length L: R4 phi4 = (L0 - L) / k2 and
+    # R3 phi3 = 2 R4 phi4 (which makes L1 = L2 for either length law).
+    wound = (ro.initial_length_m - free_length_m) / k2
+    stretch = 1e-3
+    x[hk.I_POS + hk.J_SHEAVE] = wound / st.r_sheave_m
+    x[hk.I_POS + hk.J_DRUM] = 2.0 * wound / st.r_drum_m
+    x[hk.I_POS + hk.J_BLOCK] = wound - stretch
     x[hk.I_POS + hk.J_LOAD] = -1e-6
     x[hk.I_VEL + hk.J_DRUM] = 1e-4
     n = hk.N_DYN
@@ -301,7 +299,23 @@ def rk4_stable_step_s(params: HoistParams) -> float:
         hk.rhs(0.0, xp, p, ctrl, dxp, aux)
         hk.rhs(0.0, xm, p, ctrl, dxm, aux)
         jac[:, j] = (dxp[:n] - dxm[:n]) / (2.0 * eps)
-    lam = np.linalg.eigvals(jac)
+    return np.linalg.eigvals(jac)
+
+
+def rk4_stable_step_s(params: HoistParams) -> float:
+    """
+    Largest RK4 step [s] for which every eigenvalue of the linearized model is stable.
+
+    The Jacobian is taken (central differences of the compiled right-hand side) in the
+    stiffest configurations: both ropes taut, the load pressed into the ground, the drum
+    brake engaged, at the initial free rope length and at the shortest admissible one
+    (``ropes.min_length_m``; rope stiffness and damping grow as the ropes shorten). Returns
+    the largest ``h`` with ``|R(h lambda)| <= 1`` for all those eigenvalues, ``R(z) = 1 + z +
+    z^2/2 + z^3/6 + z^4/24``.
+    """
+    ro = params.ropes
+    lam = np.concatenate([_jacobian_spectrum(params, ro.initial_length_m),
+                          _jacobian_spectrum(params, ro.min_length_m)])
     lam = lam[np.abs(lam) > 0.0]
     hi = 4.0 / np.abs(lam).max()
     lo = 0.0
@@ -337,12 +351,12 @@ class HoistSimulator:
             params = HoistParams()
         if not isinstance(params, HoistParams):
             msg = f'params = {params!r}: expected a HoistParams'
-            raise ValueError(msg)
+            raise ValueError(msg)  # noqa: TRY004 (project convention: ValueError)
         if scenario is None:
             scenario = Scenario()
         if not isinstance(scenario, Scenario):
             msg = f'scenario = {scenario!r}: expected a Scenario'
-            raise ValueError(msg)
+            raise ValueError(msg)  # noqa: TRY004 (project convention: ValueError)
         self.params = params
         self.scenario = scenario
         self._p = hk.pack_params(params)
@@ -371,6 +385,11 @@ class HoistSimulator:
     def phase(self) -> str:
         """Name of the current scenario phase."""
         return self._sequence[self._phase_i].name
+
+    @property
+    def phases(self) -> tuple[Phase, ...]:
+        """The phases in execution order (scenario cycles expanded, then ``'idle'``)."""
+        return tuple(self._sequence)
 
     @property
     def phase_index(self) -> int:
@@ -593,4 +612,4 @@ def simulate(params: HoistParams | None = None, scenario: Scenario | None = None
     if not (isinstance(sample_dt_s, (int, float)) and 0.0 < sample_dt_s <= 1.0):
         msg = f'sample_dt_s = {sample_dt_s!r} is out of range; allowed: (0, 1] s'
         raise ValueError(msg)
-    return sim.advance(int(round(duration_s / sample_dt_s)), float(sample_dt_s))
+    return sim.advance(round(duration_s / sample_dt_s), float(sample_dt_s))

@@ -151,7 +151,7 @@ def rhs(t, x, p, ctrl, dx, aux):
     - ground (Eq. 7, item 9): ``F_ground = max(0, -c_p q2 - b_p v2)`` for ``q2 < 0``;
     - brake (bristle friction on the drum, engaged when ``ctrl[C_BRAKE] = 1``)::
 
-        dz/dt = w3 - |w3| k_b z / M_cap,  T_brake = -(k_b z + c_b dz/dt)
+        dz/dt = w3 - |w3| k_b z / M_cap,  T_brake = clip(-(k_b z + c_b dz/dt), +-M_cap)
 
     Energy integrals: motor work ``M_n w1``; dissipation ``b w^2`` for each shaft and the
     girder; in rope j ``(Xi_j - c_lj e_j+) de_j`` (the clipped force minus its elastic part,
@@ -232,8 +232,7 @@ def rhs(t, x, p, ctrl, dx, aux):
     if e1 > 0.0:
         fe1 = c_l1 * e1
         f1 = fe1 + b_l1 * de1
-        if f1 < 0.0:
-            f1 = 0.0
+        f1 = max(f1, 0.0)
         # d(c_l1)/dt e1^2 / 2 with c_l1 = EA zeta / L1.
         stiff1 = -0.5 * c_l1 * dlen1 * inv_len1 * e1 * e1
     f2 = 0.0
@@ -242,8 +241,7 @@ def rhs(t, x, p, ctrl, dx, aux):
     if e2 > 0.0:
         fe2 = c_l2 * e2
         f2 = fe2 + b_l2 * de2
-        if f2 < 0.0:
-            f2 = 0.0
+        f2 = max(f2, 0.0)
         stiff2 = -0.5 * c_l2 * dlen2 * inv_len2 * e2 * e2
 
     # Ground contact: pushes only.
@@ -251,8 +249,7 @@ def rhs(t, x, p, ctrl, dx, aux):
     pg = 0.0
     if q2 < 0.0:
         fg = -p[P_CP] * q2 - p[P_BP] * v2
-        if fg < 0.0:
-            fg = 0.0
+        fg = max(fg, 0.0)
         pg = -(fg + p[P_CP] * q2) * v2
 
     # Drum brake (bristle friction).
@@ -263,6 +260,9 @@ def rhs(t, x, p, ctrl, dx, aux):
         kb = p[P_BR_K]
         dz = w3 - abs(w3) * kb * z * p[P_BR_INV_CAP]
         tb = -(kb * z + p[P_BR_C] * dz)
+        # Bristle damping would exceed the lining's friction capacity at engagement.
+        cap = 1.0 / p[P_BR_INV_CAP]
+        tb = min(max(tb, -cap), cap)
         pb = -tb * w3 - kb * z * dz
 
     # Equations of motion.

@@ -1,0 +1,121 @@
+"""Simulate the hoisting mechanism alone (paper Figure 8) and write hoist.csv and hoist.png.
+
+Runs the coupled motor / drive-train / rope / girder / load model from the paper's zero
+initial state. Without --scenario: the paper's immediate step start at t = 0, lift only, for
+--duration seconds (default 10). With --scenario FILE (e.g. config/scenarios/
+operating_cycle.yaml) it runs the scenario until its last phase ends (or for --duration).
+--config reads model parameters from a ROS 2 parameter file (section hoist_node.model).
+
+Writes DIR/hoist.csv (t_s first; load and bottom block positive up, girder and drum axle
+positive down, SI units), DIR/hoist.png (Figure 8 a-j) and, for multi-phase scenarios,
+DIR/hoist_cycle.png; prints a short summary.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ['add_arguments', 'run']
+
+_MAX_SCENARIO_S = 3600.0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Register the ``crane-ehs hoist`` options."""
+    parser.add_argument('--scenario', metavar='FILE', help='scenario YAML (default: paper step)')
+    parser.add_argument('--config', metavar='FILE',
+                        help='ROS 2 parameter file with hoist_node.model (default: paper)')
+    parser.add_argument('--section', default='hoist_node.model',
+                        help='section of --config holding the model (default: %(default)s)')
+    parser.add_argument('--duration', type=float, metavar='S',
+                        help='simulated time [s] (default: 10, or the whole scenario)')
+    parser.add_argument('--sample-dt', type=float, default=1e-3, metavar='S',
+                        help='output sample interval [s] (default: %(default)s)')
+    parser.add_argument('--out', default='out', metavar='DIR',
+                        help='output directory (default: %(default)s)')
+
+
+def _summary_window(samples, sim) -> np.ndarray:
+    """Mask of the second half of the first hoisting phase (steady lifting)."""
+    for i, ph in enumerate(sim.phases):
+        if ph.motor == 'up':
+            idx = np.flatnonzero(samples.phase_index == i)
+            if idx.size >= 4:
+                mask = np.zeros(len(samples), dtype=bool)
+                mask[idx[idx.size // 2]:idx[-1] + 1] = True
+                return mask
+    return np.zeros(len(samples), dtype=bool)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the simulation, write the files, print the summary; returns 0."""
+    from crane_ehs.analysis.hoist_plots import plot_cycle, plot_figure8
+    from crane_ehs.core.cycle import Scenario
+    from crane_ehs.core.hoist import HoistParams, HoistSamples, HoistSimulator
+
+    if args.duration is not None and not (args.duration > 0.0 and np.isfinite(args.duration)):
+        msg = f'--duration = {args.duration!r} is out of range; allowed: (0, inf) s'
+        raise ValueError(msg)
+    if not (0.0 < args.sample_dt <= 1.0):
+        msg = f'--sample-dt = {args.sample_dt!r} is out of range; allowed: (0, 1] s'
+        raise ValueError(msg)
+    params = HoistParams.from_yaml(args.config, args.section) if args.config else HoistParams()
+    if args.scenario:
+        scenario = Scenario.from_yaml(args.scenario)
+    else:
+        scenario = Scenario.paper_step(args.duration or 10.0)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    wall0 = time.perf_counter()
+    sim = HoistSimulator(params, scenario)
+    dt = args.sample_dt
+    block = max(1, round(1.0 / dt))
+    parts = []
+    if args.duration is not None:
+        parts.append(sim.advance(round(args.duration / dt), dt))
+    else:
+        while sim.phase != 'idle' and sim.t_s < _MAX_SCENARIO_S:
+            parts.append(sim.advance(block, dt))
+    samples = HoistSamples.concatenate(parts)
+    wall = time.perf_counter() - wall0
+
+    cols = samples.to_columns()
+    csv_path = out / 'hoist.csv'
+    data = np.column_stack([np.asarray(v, dtype=float) for v in cols.values()])
+    np.savetxt(csv_path, data, delimiter=',', header=','.join(cols), comments='',
+               fmt='%.9g')
+    png = plot_figure8(samples, out / 'hoist.png',
+                       title=f'Hoisting mechanism: {scenario.name} (paper Figure 8 a-j)')
+    extra = ''
+    if len(scenario.sequence()) > 1:
+        cyc = plot_cycle(samples, sim.phase_sequence, out / 'hoist_cycle.png')
+        extra = f', {cyc}'
+
+    ledger = sim.energy_ledger()
+    mask = _summary_window(samples, sim)
+    gross = float(np.sum(np.abs(samples.motor_torque_n_m * samples.motor_speed_rad_per_s))
+                  * dt)
+    print(f'hoist: {scenario.name}, {samples.t_s[-1] if len(samples) else 0.0:.3f} s simulated '
+          f'in {wall:.2f} s wall ({sim.substeps(dt)} RK4 sub-steps per {dt:g} s sample)')
+    if mask.any():
+        print(f'  steady lifting speed    {samples.load_velocity_m_per_s[mask].mean():.4f} m/s')
+        print(f'  steady sheave speed     {samples.sheave_velocity_rad_per_s[mask].mean():.4f} '
+              'rad/s')
+    if len(samples):
+        k = int(np.argmax(np.abs(samples.girder_acceleration_m_per_s2)))
+        print(f'  peak girder accel.      {abs(samples.girder_acceleration_m_per_s2[k]):.3f} '
+              f'm/s^2 at t = {samples.t_s[k]:.3f} s')
+        print(f'  final load position     {samples.load_position_m[-1]:.4f} m '
+              f'(phase {sim.phase})')
+    print(f"  motor work              {ledger['motor_work_j']:.1f} J, dissipated "
+          f"{ledger['dissipated_j']:.1f} J")
+    rel = abs(ledger['residual_j']) / gross if gross > 0 else 0.0
+    print(f"  energy-ledger residual  {ledger['residual_j']:.3g} J ({rel:.2e} of gross motor "
+          'work)')
+    print(f'  wrote {csv_path}, {png}{extra}')
+    return 0
