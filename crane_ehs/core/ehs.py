@@ -414,10 +414,11 @@ class HarvesterStream:
 
     def _raise(self, status, t, a, r, index=None):
         where = '' if index is None else f' at index {index}'
+        t, a, r = float(t), float(a), float(r)
         msg = (f'HarvesterStream: {_ERRORS.get(status, "error")}{where}: t_s = {t!r}, '
                f'angle_rad = {a!r}, rate_rad_per_s = {r!r}')
         if status == _k.ERR_TIME:
-            msg += f'; allowed: t_s > {self._s[_k.S_T]!r} s'
+            msg += f'; allowed: t_s > {float(self._s[_k.S_T])!r} s'
         raise ValueError(msg)
 
     def resync(self) -> None:
@@ -427,6 +428,24 @@ class HarvesterStream:
     def reset(self) -> None:
         """Return to the initial state: beam at rest, no energy, no previous sample."""
         self._s[:] = 0.0
+
+    def set_state(self, x_m: float, x_dot_m_per_s: float, voltage_v: float) -> None:
+        """
+        Set the beam and circuit state (e.g. to restore a saved run); energy is kept.
+
+        Raises
+        ------
+        ValueError
+            If any value is not finite.
+        """
+        for name, val in (('x_m', x_m), ('x_dot_m_per_s', x_dot_m_per_s),
+                          ('voltage_v', voltage_v)):
+            if not (isinstance(val, (int, float, np.floating)) and math.isfinite(val)):
+                msg = f'HarvesterStream.set_state: {name} = {val!r}; allowed: a finite number'
+                raise ValueError(msg)
+        self._s[_k.S_X] = x_m
+        self._s[_k.S_V] = x_dot_m_per_s
+        self._s[_k.S_U] = voltage_v
 
     @property
     def t_s(self) -> float:
@@ -461,7 +480,9 @@ class HarvesterStream:
 
 
 def harvest_trajectory(t_s, angle_rad, rate_rad_per_s, params: EhsParams | None = None, *,
-                       max_substep_s: float | None = None) -> dict[str, np.ndarray]:
+                       max_substep_s: float | None = None,
+                       initial_state: tuple[float, float, float] | None = None
+                       ) -> dict[str, np.ndarray]:
     """
     Run the harvester over a whole sheave trajectory from rest (offline use).
 
@@ -472,14 +493,18 @@ def harvest_trajectory(t_s, angle_rad, rate_rad_per_s, params: EhsParams | None 
     params : EhsParams, optional
     max_substep_s : float, optional
         See :class:`HarvesterStream`.
+    initial_state : (x_m, x_dot_m_per_s, voltage_v), optional
+        State at ``t_s[0]``; default at rest (the paper's zero initial conditions).
 
     Returns
     -------
     dict of ndarray, each shape (n,)
         ``voltage_v`` [V], ``power_w`` [W], ``energy_j`` [J], ``x_m`` [m],
-        ``x_dot_m_per_s`` [m/s]; element 0 is the initial state (at rest).
+        ``x_dot_m_per_s`` [m/s]; element 0 is the initial state.
     """
     h = HarvesterStream(params, max_substep_s=max_substep_s)
+    if initial_state is not None:
+        h.set_state(*initial_state)
     u, x, v, e = h._block(t_s, angle_rad, rate_rad_per_s)
     return {
         'voltage_v': u,
