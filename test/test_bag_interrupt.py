@@ -174,6 +174,15 @@ def test_file_cut_inside_a_chunk_reads_the_chunks_before_it(finished, tmp_path):
     assert (r.start_ns, r.end_ns) == (0, 139_000_000)
 
 
+def test_file_cut_inside_the_first_chunk_has_no_messages_but_opens(finished, tmp_path):
+    start, length = _chunk_spans(finished)[0]
+    cut = tmp_path / 'cut0.mcap'
+    cut.write_bytes(finished.read_bytes()[:start + 20])
+    with pytest.warns(BagWarning, match='unfinished'):
+        r = BagReader(cut)
+    assert r.truncated and r.message_count == 0 and list(r.messages()) == []
+
+
 def test_directory_without_metadata_yaml_is_read_from_the_mcap(finished):
     (finished.parent / 'metadata.yaml').unlink()
     r = BagReader(finished.parent)

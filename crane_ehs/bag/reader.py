@@ -146,7 +146,7 @@ class _McapFile:
     # -- unfinished files -----------------------------------------------------------------
     def _records(self, on_truncation: Callable[[int], None]) -> Iterator[Any]:
         """Stream records; stop cleanly at a truncation, raise BagError on corruption."""
-        from mcap.exceptions import EndOfFile
+        from mcap.exceptions import EndOfFile, RecordLengthLimitExceeded
         from mcap.records import Chunk
         from mcap.stream_reader import StreamReader, breakup_chunk
 
@@ -163,7 +163,8 @@ class _McapFile:
                 rec = next(records)
             except StopIteration:
                 return
-            except (EndOfFile, EOFError):
+            except (EndOfFile, EOFError, RecordLengthLimitExceeded):
+                # The size limit is the file size: a longer record runs past the end of file.
                 on_truncation(offset)
                 return
             except Exception as exc:  # noqa: BLE001

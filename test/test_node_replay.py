@@ -1,0 +1,133 @@
+"""
+The replay node: window/topic selection and pacing on an injected clock (no DDS, no sleep),
+and an in-process graph where every replayed message and the matching /clock arrive.
+"""
+
+from __future__ import annotations
+
+import uuid
+
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+from builtin_interfaces.msg import Time  # noqa: E402
+from rclpy.qos import QoSProfile  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
+
+from crane_ehs.bag import BagWriter  # noqa: E402
+from crane_ehs.nodes._params import ConfigError  # noqa: E402
+from crane_ehs.nodes.replay import ReplayNode  # noqa: E402
+from crane_ehs.testing import Graph, make_node  # noqa: E402
+
+T0 = 5 * 10**9
+DT = 20_000_000  # 20 ms between samples
+
+
+@pytest.fixture(scope='module')
+def bag(tmp_path_factory):
+    """10 JointState + 10 Float64 + 10 recorded /clock messages, 20 ms apart."""
+    path = tmp_path_factory.mktemp('replay') / 'src'
+    with BagWriter(path) as w:
+        w.add_topic('/src/joint_states', 'sensor_msgs/msg/JointState')
+        w.add_topic('/src/ehs/power', 'std_msgs/msg/Float64')
+        w.add_topic('/clock', 'rosgraph_msgs/msg/Clock')
+        for i in range(10):
+            t = T0 + i * DT
+            w.write_message('/clock', Clock(clock=Time(sec=t // 10**9, nanosec=t % 10**9)), t)
+            w.write_message('/src/joint_states', JointState(name=['bottom_block_sheave'],
+                                                            position=[0.1 * i]), t)
+            w.write_message('/src/ehs/power', Float64(data=1e-6 * i), t + DT // 2)
+    return path
+
+
+@pytest.fixture
+def graph():
+    g = Graph()
+    try:
+        yield g
+    finally:
+        g.close()
+
+
+class FakeClock:
+    def __init__(self):
+        self.t = 1000.0
+
+    def __call__(self):
+        return self.t
+
+
+def test_window_topics_and_clock_selection(graph, bag):
+    node = make_node(ReplayNode, context=graph.context, params={
+        'bag': str(bag), 'start_s': 0.05, 'end_s': 0.1, 'topics': ['/src/ehs/power', '/clock'],
+        'autostart': False})
+    try:
+        # A recorded /clock is not replayed while /clock is generated from the log time.
+        assert node.selected == ['/src/ehs/power']
+        items = list(node.scheduler)
+        want = [T0 + i * DT + DT // 2 for i in range(10)
+                if T0 + 50_000_000 <= T0 + i * DT + DT // 2 <= T0 + 100_000_000]
+        assert [b.log_time_ns for b in items] == want and len(want) == 3
+    finally:
+        node.destroy_node()
+
+
+@pytest.mark.parametrize('rate', [1.0, 4.0])
+def test_pacing_follows_log_time_over_rate_on_an_injected_clock(graph, bag, rate):
+    clock = FakeClock()
+    node = make_node(ReplayNode, context=graph.context, clock=clock,
+                     params={'bag': str(bag), 'rate': rate, 'publish_clock': True})
+    try:
+        counts = []
+        for k in range(25):
+            clock.t = 1000.0 + k * 0.01 / rate  # every 10 ms of log time
+            node.tick()
+            counts.append(node.published)
+        # By log offset 10k ms, messages logged at <= 10k ms are out: JointState at 20j ms and
+        # Float64 at 20j + 10 ms.
+        expected = [sum(1 for j in range(10) if 20 * j <= 10 * k)
+                    + sum(1 for j in range(10) if 20 * j + 10 <= 10 * k) for k in range(25)]
+        assert counts == expected
+        assert node.done and node.published == 20
+        assert node.last_clock_ns == T0 + 9 * DT + DT // 2
+    finally:
+        node.destroy_node()
+
+
+def test_graph_receives_every_message_and_clock(graph, bag):
+    ns = '/r' + uuid.uuid4().hex[:8]
+    node = graph.add(ReplayNode, params={
+        'bag': str(bag), 'rate': 4.0, 'autostart': False, 'clock_topic': f'{ns}/clock',
+        'remap': [f'/src/joint_states:={ns}/joint_states', f'/src/ehs/power:={ns}/power']})
+    qos = QoSProfile(depth=1000)
+    joints = graph.probe(f'{ns}/joint_states', JointState, qos)
+    power = graph.probe(f'{ns}/power', Float64, qos)
+    clock = graph.probe(f'{ns}/clock', Clock, qos)
+    for pub in [*node.topic_publishers.values(), node.clock_publisher]:
+        assert graph.wait_for_subscribers(pub, timeout_s=20.0)
+    node.start()
+    assert graph.spin_until(
+        lambda: node.done and len(joints.messages) == 10 and len(power.messages) == 10
+        and len(clock.messages) == 20, timeout_s=30.0)
+    assert [m.position[0] for m in joints.messages] == [pytest.approx(0.1 * i)
+                                                        for i in range(10)]
+    assert [m.data for m in power.messages] == [1e-6 * i for i in range(10)]
+    clock_ns = [m.clock.sec * 10**9 + m.clock.nanosec for m in clock.messages]
+    want = sorted({T0 + i * DT for i in range(10)} | {T0 + i * DT + DT // 2 for i in range(10)})
+    assert clock_ns == want
+
+
+@pytest.mark.parametrize('params, needle', [
+    ({'rate': 0.0}, 'rate'),
+    ({'bag': '/nonexistent/bag'}, 'bag'),
+    ({'bag': ''}, 'bag'),
+    ({'topics': ['/nope']}, 'topics'),
+    ({'remap': ['/src/ehs/power=/x']}, 'remap'),
+    ({'start_s': 2.0, 'end_s': 1.0}, 'end_s'),
+])
+def test_bad_parameters_fail_construction_naming_them(graph, bag, params, needle):
+    params = {'bag': str(bag), 'autostart': False, **params}
+    with pytest.raises(ConfigError, match=needle):
+        make_node(ReplayNode, context=graph.context, params=params)
