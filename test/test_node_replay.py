@@ -131,3 +131,33 @@ def test_bad_parameters_fail_construction_naming_them(graph, bag, params, needle
     params = {'bag': str(bag), 'autostart': False, **params}
     with pytest.raises(ConfigError, match=needle):
         make_node(ReplayNode, context=graph.context, params=params)
+
+
+def test_replay_command_process_drives_a_subscriber(graph, bag):
+    import os
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    exe = Path(sys.executable).with_name('crane-ehs')
+    exe = str(exe) if exe.exists() else shutil.which('crane-ehs')
+    if not exe:
+        pytest.skip('crane-ehs entry point not installed')
+    ns = '/c' + uuid.uuid4().hex[:8]
+    joints = graph.probe(f'{ns}/joint_states', JointState, QoSProfile(depth=1000))
+    # --delay leaves the process time to discover the probe before the first message.
+    proc = subprocess.Popen(
+        [exe, 'replay', str(bag), '--rate', '5', '--delay', '2', '--no-clock',
+         '--topics', '/src/joint_states', '--remap', f'/src/joint_states:={ns}/joint_states'],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=dict(os.environ))
+    try:
+        assert graph.spin_until(lambda: len(joints.messages) == 10, timeout_s=30.0)
+        out, _ = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0 and b'replayed 10 messages' in out, out.decode()
+    assert [m.position[0] for m in joints.messages] == [pytest.approx(0.1 * i)
+                                                        for i in range(10)]
