@@ -447,4 +447,5 @@ def test_config_yaml_loads_and_uses_decimal_points():
             assert isinstance(value, float), f'{name}: {value!r} needs a decimal point'
         elif types[name] == tuple[float, ...]:
             assert all(isinstance(x, float) for x in value), name
-    assert re.search(r'ros__parameters', open(CONFIG).read())
+    with open(CONFIG) as f:
+        assert re.search(r'^sensor_node:\n  ros__parameters:\n    node:', f.read(), re.MULTILINE)

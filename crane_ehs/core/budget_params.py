@@ -22,6 +22,7 @@ This module is pure Python (no numpy, no ROS).
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 from crane_ehs.core.params import Params, param
 
@@ -55,7 +56,7 @@ def _strictly_increasing(name: str, values: tuple[float, ...], min_len: int = 2)
     if len(values) < min_len:
         msg = f'{name} needs at least {min_len} entries, got {len(values)}'
         raise ValueError(msg)
-    for a, b in zip(values, values[1:]):
+    for a, b in itertools.pairwise(values):
         if not b > a:
             msg = f'{name} = {list(values)} must be strictly increasing'
             raise ValueError(msg)

@@ -1,0 +1,160 @@
+"""
+Evaluate a sensor-node design on a harvested-power trace (energy budget).
+
+Reads a CSV trace with columns t_s, power_w (optionally input_voltage_v; power held constant
+between samples), runs the PMIC / storage / duty-cycled load model of crane_ehs.core.budget
+and writes into --out:
+
+  budget.csv     time series (decimated to --max-rows rows for long traces)
+  budget.png     storage voltage with thresholds, output enable / load state, cumulative
+                 measurements completed and missed, harvested power
+  summary.json   uptime fraction, measurements per hour, energy account [J]
+
+and prints the summary.
+
+Example:
+  crane-ehs budget --trace config/traces/crane_shift_synthetic.csv --out out/budget
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+DEFAULT_SECTION = 'sensor_node.node'
+
+_ACCOUNT = [
+    ('harvested_j', 'harvested (in)'),
+    ('stored_delta_j', 'stored (delta)'),
+    ('delivered_j', 'delivered to load'),
+    ('conversion_loss_j', 'conversion loss'),
+    ('shed_j', 'shed at overvoltage'),
+    ('leakage_j', 'storage leakage'),
+    ('quiescent_j', 'PMIC quiescent'),
+    ('esr_loss_j', 'ESR loss'),
+    ('residual_j', 'residual'),
+]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Declare the sub-command's options."""
+    parser.add_argument('--trace', required=True, type=Path,
+                        help='CSV with columns t_s, power_w [, input_voltage_v]')
+    parser.add_argument('--config', type=Path, default=None,
+                        help='ROS 2 parameter file (default: built-in defaults, the same as '
+                        'config/sensor_node.yaml)')
+    parser.add_argument('--section', default=DEFAULT_SECTION,
+                        help=f'dotted section of --config (default {DEFAULT_SECTION})')
+    parser.add_argument('--set', dest='overrides', action='append', default=[],
+                        metavar='NAME=VALUE',
+                        help='override one parameter, e.g. --set load.sample_period_s=30.0 '
+                        '(repeatable; VALUE is YAML)')
+    parser.add_argument('--out', required=True, type=Path, help='output directory')
+    parser.add_argument('--max-rows', type=int, default=20000,
+                        help='decimate the CSV time series to at most this many rows')
+    parser.add_argument('--no-plot', action='store_true', help='skip the PNG')
+
+
+def _params(args: argparse.Namespace):
+    import yaml
+
+    from crane_ehs.core.budget import SensorNodeParams
+
+    if args.config is not None:
+        params = SensorNodeParams.from_yaml(args.config, args.section)
+    else:
+        params = SensorNodeParams()
+    changes: dict[str, Any] = {}
+    for item in args.overrides:
+        name, sep, text = item.partition('=')
+        if not sep or not name.strip():
+            msg = f'--set {item!r}: expected NAME=VALUE'
+            raise ValueError(msg)
+        changes[name.strip()] = yaml.safe_load(text)
+    if changes:
+        params = params.replace(**changes)
+    return params
+
+
+def decimate_indices(n: int, max_rows: int) -> np.ndarray:
+    """Every k-th index with k = ceil(n / max_rows), always keeping the last sample."""
+    if max_rows < 2:
+        msg = f'--max-rows = {max_rows}: need at least 2'
+        raise ValueError(msg)
+    if n <= max_rows:
+        return np.arange(n)
+    k = -(-n // (max_rows - 1))
+    idx = np.arange(0, n, k)
+    if idx[-1] != n - 1:
+        idx = np.append(idx, n - 1)
+    return idx
+
+
+def write_csv(trace, path: Path, max_rows: int) -> int:
+    """Write the time series; returns the number of data rows."""
+    from crane_ehs.core.budget import LOAD_STATES
+
+    idx = decimate_indices(trace.t_s.size, max_rows)
+    names = np.asarray(LOAD_STATES)[trace.load_state[idx]]
+    with open(path, 'w') as f:
+        f.write('t_s,power_w,storage_voltage_v,soc_frac,output_enabled,load_state,charging,'
+                'measurements_done,measurements_missed\n')
+        f.writelines(f'{trace.t_s[i]:.6f},{trace.power_w[i]:.6e},{trace.storage_voltage_v[i]:.6f},'
+                f'{trace.soc_frac[i]:.6f},{int(trace.output_enabled[i])},{names[j]},'
+                f'{int(trace.charging[i])},{trace.measurements_done[i]},'
+                f'{trace.measurements_missed[i]}\n' for j, i in enumerate(idx))
+    return int(idx.size)
+
+
+def format_summary(s: dict[str, Any], source: str, n: int) -> str:
+    """Human-readable summary block."""
+    hours = s['duration_s'] / 3600.0
+    lines = [
+        f'sensor-node budget: {source} ({hours:.2f} h, {n:,} samples)',
+        f'  uptime (output enabled)  {100 * s["uptime_frac"]:.1f} %',
+        (
+            f'  measurements             {s["measurements_done"]} completed, '
+            f'{s["measurements_missed"]} missed ({s["measurements_per_hour"]:.1f} per hour, '
+            f'{100 * s["completed_frac"]:.1f} % of scheduled)'
+        ),
+        (
+            f'  storage voltage          {s["storage_voltage_initial_v"]:.3f} V -> '
+            f'{s["storage_voltage_final_v"]:.3f} V (min {s["storage_voltage_min_v"]:.3f}, '
+            f'max {s["storage_voltage_max_v"]:.3f})'
+        ),
+        f'  mean harvested power     {s["mean_harvest_w"] * 1e6:.2f} uW',
+        '  energy account [mJ]      in = stored + delivered + losses',
+    ]
+    for key, label in _ACCOUNT:
+        lines.append(f'    {label:<22s}{s[key] * 1e3:12.4f}')
+    lines.append(f'  closure                  {s["closure_frac"]:.1e} of the harvested energy')
+    return '\n'.join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the budget on the trace and write the outputs."""
+    from crane_ehs.core.budget import load_trace_csv, run_budget
+
+    params = _params(args)
+    t, p, vin = load_trace_csv(args.trace)
+    trace = run_budget(t, p, params, input_voltage_v=vin)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = write_csv(trace, out / 'budget.csv', args.max_rows)
+    summary = trace.summary()
+    with open(out / 'summary.json', 'w') as f:
+        json.dump({'trace': str(args.trace), 'samples': int(t.size), 'csv_rows': rows,
+                   **summary}, f, indent=2)
+    if not args.no_plot:
+        from crane_ehs.analysis.budget_plots import plot_budget
+
+        plot_budget(trace, out / 'budget.png', title=f'Sensor-node energy budget: '
+                    f'{Path(args.trace).name}')
+    print(format_summary(summary, str(args.trace), t.size))
+    print(f'wrote {out / "budget.csv"} ({rows:,} rows), {out / "summary.json"}'
+          + ('' if args.no_plot else f', {out / "budget.png"}'))
+    return 0
