@@ -1,0 +1,155 @@
+"""Operating cycles: lift, hold on the brake, lower, rest, repeat; scenario files and errors."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from crane_ehs.core.cycle import Phase, Scenario
+from crane_ehs.core.hoist import JOINT_NAMES, HoistParams, HoistSamples, HoistSimulator
+
+pytestmark = pytest.mark.timeout(120)
+
+CONFIG = Path(__file__).resolve().parents[1] / 'config'
+PAPER = HoistParams()
+
+
+@pytest.fixture(scope='module')
+def cycle_run():
+    scenario = Scenario.from_yaml(CONFIG / 'scenarios' / 'operating_cycle.yaml')
+    sim = HoistSimulator(PAPER, scenario)
+    parts = []
+    while sim.phase != 'idle':
+        assert sim.t_s < 600.0, 'scenario never finished'
+        parts.append(sim.advance(1000, 1e-3))
+    parts.append(sim.advance(2000, 1e-3))  # and stays put while idle
+    return scenario, sim, HoistSamples.concatenate(parts)
+
+
+def test_cycle_visits_every_phase_in_order(cycle_run):
+    scenario, sim, _ = cycle_run
+    names = [name for _, name, _ in sim.events]
+    assert names == ['lift', 'hold', 'lower', 'rest'] * scenario.cycles
+    reasons = [reason for _, name, reason in sim.events if name in ('lift', 'lower')]
+    assert all(r == 'height reached' for r in reasons)  # no timeouts
+
+
+def test_cycle_reaches_the_height_and_holds_it_on_the_brake(cycle_run):
+    scenario, sim, s = cycle_run
+    target = scenario.phases[0].height_m
+    for i, name in enumerate(sim.phase_sequence):
+        mask = s.phase_index == i
+        if name == 'hold':
+            q = s.load_position_m[mask]
+            assert target <= q.max() < target + 0.1
+            # After the first second the brake has stopped the drum: the load sits still.
+            late = mask & (s.t_s > s.t_s[mask][0] + 1.0)
+            assert np.ptp(s.load_position_m[late]) < 5e-3
+            assert np.abs(s.drum_speed_rad_per_s[late]).max() < 0.02
+            # Holding torque = rope-1 tension times drum radius (brake carries the load).
+            st = PAPER.structure
+            hold = st.m_load_kg * st.g_m_per_s2 / 2 * st.r_drum_m
+            assert np.abs(s.brake_torque_n_m[late]).mean() == pytest.approx(hold, rel=0.05)
+
+
+def test_lowering_regenerates_above_synchronous_speed(cycle_run):
+    _, sim, s = cycle_run
+    sync = PAPER.motor.synchronous_speed_rad_per_s
+    for i, name in enumerate(sim.phase_sequence):
+        if name != 'lower':
+            continue
+        mask = s.phase_index == i
+        t = s.t_s[mask]
+        steady = mask & (s.t_s > t[0] + 3.0) & (s.t_s < t[-1] - 0.5)
+        w = s.motor_speed_rad_per_s[steady]
+        # Overhauling load: reversed rotation slightly faster than synchronous, braking torque.
+        assert np.all(w < -sync)
+        assert np.all(s.motor_torque_n_m[steady] > 0.0)
+        assert np.mean(s.load_velocity_m_per_s[steady]) == pytest.approx(-0.22, abs=0.015)
+
+
+def test_cycle_never_pushes_never_nan_and_ends_on_the_ground(cycle_run):
+    _, sim, s = cycle_run
+    for name in ('load_position_m', 'rope_force_1_n', 'rope_force_2_n', 'motor_torque_n_m'):
+        assert np.all(np.isfinite(getattr(s, name))), name
+    assert np.all(np.isfinite(s.joint_position)) and np.all(np.isfinite(s.joint_velocity))
+    assert s.rope_force_1_n.min() >= 0.0 and s.rope_force_2_n.min() >= 0.0
+    assert s.ground_force_n.min() >= 0.0
+    # The ropes do go slack after set-down, and then carry nothing.
+    assert np.any(s.rope_force_1_n == 0.0) and np.any(s.rope_force_2_n == 0.0)
+    # Ends on the ground, at rest, pressed in by its own weight only: q2 = -m2 g / c_p.
+    st = PAPER.structure
+    assert sim.phase == 'idle'
+    assert abs(s.load_position_m[-1]) < 3e-3
+    assert s.load_position_m[-1] == pytest.approx(
+        -st.m_load_kg * st.g_m_per_s2 / st.c_ground_n_per_m, rel=0.02)
+    assert abs(s.load_velocity_m_per_s[-1]) < 1e-4
+    assert s.ground_force_n[-1] == pytest.approx(st.m_load_kg * st.g_m_per_s2, rel=0.02)
+    assert abs(s.joint_velocity[-1, JOINT_NAMES.index('drum')]) < 1e-4
+
+
+def test_cycle_energy_ledger_closes(cycle_run):
+    _, sim, s = cycle_run
+    led = sim.energy_ledger()
+    gross = np.sum(np.abs(s.motor_torque_n_m * s.motor_speed_rad_per_s)) * 1e-3
+    assert gross > 1e5  # three lifts of 1850 kg by 3 m, and the regenerated lowering
+    assert abs(led['residual_j']) < 1e-3 * gross
+    assert led['dissipated_brake_j'] > 0.0
+    for key, value in led.items():
+        if key.startswith('dissipated_'):
+            assert value >= -1e-6, key
+    # Back where it started: the net motor work went into heat (potential back to ~0).
+    assert abs(led['delta_potential_j']) < 5.0
+    assert led['motor_work_j'] == pytest.approx(led['dissipated_j'], rel=0.01)
+
+
+def test_paper_step_file_equals_the_builtin():
+    s = Scenario.from_yaml(CONFIG / 'scenarios' / 'paper_step.yaml')
+    assert s == Scenario.paper_step(10.0)
+    assert Scenario.from_dict(s.to_dict()) == s
+
+
+def test_scenario_accepts_yaml_booleans_for_off():
+    s = Scenario.from_dict({'phases': [{'motor': 'up', 'end': 'duration', 'duration_s': 1.0},
+                                       {'motor': False, 'brake': True, 'duration_s': 1.0}]})
+    assert s.phases[1].motor == 'off' and s.phases[1].brake_engaged
+
+
+@pytest.mark.parametrize('data, match', [
+    ({'phases': []}, r'phases = \[\]: expected a non-empty list'),
+    ({'phases': [{'motor': 'sideways'}]},
+     r"phases\[0\].*motor = 'sideways' is not allowed; allowed: \{'up', 'down', 'off'\}"),
+    ({'phases': [{'duration_s': -2.0}]},
+     r'phases\[0\].*duration_s = -2.0 is out of range; allowed: \(0, inf\) s'),
+    ({'phases': [{'motor': 'off', 'end': 'height', 'height_m': 1.0}]},
+     r"phases\[0\].*end = 'height' needs the motor on"),
+    ({'phases': [{'end': 'never'}, {'motor': 'off'}]},
+     r"phases\[0\].*'never' is only allowed in the last phase"),
+    ({'phases': [{'motor': 'up'}], 'cycles': 0}, r'cycles = 0 is out of range'),
+    ({'phases': [{'motr': 'up'}]}, r"phases\[0\].*unknown parameter\(s\) \['motr'\]"),
+    ({'phase': [{'motor': 'up'}]}, r"unknown key\(s\) \['phase'\]"),
+    ({'phases': ['lift']}, r"phases\[0\] = 'lift': expected a mapping"),
+])
+def test_bad_scenarios_are_rejected_with_a_clear_message(data, match):
+    with pytest.raises(ValueError, match=match):
+        Scenario.from_dict(data)
+
+
+def test_lift_too_high_for_the_ropes_is_reported():
+    # With the paper's length law L = L0 - 2 h, a 5 m lift would wind the 10 m ropes up.
+    sc = Scenario(phases=(Phase(motor='up', end='height', height_m=6.0, timeout_s=60.0),))
+    sim = HoistSimulator(PAPER, sc)
+    with pytest.raises(ValueError, match=r'fell below ropes.min_length_m = 0.5 m'):
+        sim.advance(40_000, 1e-3)
+
+
+def test_height_timeout_ends_the_phase():
+    sc = Scenario(phases=(Phase(name='lift', motor='up', end='height', height_m=50.0,
+                                timeout_s=0.5),
+                          Phase(name='stop', motor='off', duration_s=0.5)))
+    sim = HoistSimulator(PAPER, sc)
+    s = sim.advance(1200, 1e-3)
+    assert sim.events[0][1:] == ('lift', 'timeout')
+    assert sim.events[0][0] == pytest.approx(0.5)
+    assert sim.phase == 'idle'
+    assert set(np.unique(s.phase_index)) == {0, 1, 2}
