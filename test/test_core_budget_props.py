@@ -5,7 +5,12 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from crane_ehs.core.budget import LEDGER_KEYS, SensorNodeBudget, SensorNodeParams, run_budget
+from crane_ehs.core.budget import (
+    LEDGER_KEYS,
+    SensorNodeBudget,
+    SensorNodeParams,
+    run_budget,
+)
 
 pytestmark = pytest.mark.timeout(300)
 

@@ -283,17 +283,13 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
         if remaining <= 0.0:
             break
         h = remaining
-        if h > h_max:
-            h = h_max
+        h = min(h, h_max)
         to_sample = st[S_NEXT_SAMPLE] - st[S_T]
-        if to_sample < h:
-            h = to_sample
+        h = min(h, to_sample)
         phase = st[S_PHASE]
         if phase == MEASURE or phase == TRANSMIT:
-            if st[S_PHASE_LEFT] < h:
-                h = st[S_PHASE_LEFT]
-        if h < 0.0:
-            h = 0.0
+            h = min(h, st[S_PHASE_LEFT])
+        h = max(h, 0.0)
 
         e0 = st[S_E]
         v = voltage_of(e0, pa, soc_tab, ocv_tab, ecum)
