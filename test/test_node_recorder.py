@@ -56,20 +56,23 @@ def test_records_selected_topics_with_matched_qos(graph, tmp_path):
         'topic_regex': f'{ns}/joint_.*', 'rescan_period_s': 0.05, 'chunk_interval_s': 0.05})
     want = {f'{ns}/ehs/power': 'std_msgs/msg/Float64',
             f'{ns}/joint_states': 'sensor_msgs/msg/JointState'}
-    assert graph.spin_until(lambda: rec.recorded_topics == want, timeout_s=20.0)
+    assert graph.spin_until(lambda: rec.recorded_topics == want and rec.ready(),
+                            timeout_s=20.0)
     assert graph.wait_for_subscribers(p_power) and graph.wait_for_subscribers(p_joint)
     for i in range(20):
         p_power.publish(Float64(data=float(i)))
         p_joint.publish(JointState(name=['sheave'], position=[0.1 * i]))
         p_other.publish(Float64(data=-1.0))
-    assert graph.spin_until(lambda: rec.writer.message_count >= 40, timeout_s=20.0)
+    # Best-effort samples may be dropped; reliable ones may not.
+    assert graph.spin_until(lambda: rec.counts.get(f'{ns}/ehs/power', 0) == 20
+                            and rec.counts.get(f'{ns}/joint_states', 0) >= 1, timeout_s=20.0)
     rec.finish()
     r = BagReader(tmp_path / 'bag')
     assert set(r.topics) == set(want)
     power = [m.data for t, _, m in r.messages(f'{ns}/ehs/power')]
     assert power == [float(i) for i in range(20)]  # reliable: none lost, in order
-    joints = [m.position[0] for _, _, m in r.messages(f'{ns}/joint_states')]
-    assert joints == [pytest.approx(0.1 * i) for i in range(len(joints))]
+    joints = [round(m.position[0] / 0.1) for _, _, m in r.messages(f'{ns}/joint_states')]
+    assert joints == sorted(set(joints)) and set(joints) <= set(range(20))
     for topic, info in r.topics.items():
         assert info.type_hash == type_hash(want[topic])
     assert r.topics[f'{ns}/ehs/power'].qos[0]['reliability'] == 'reliable'

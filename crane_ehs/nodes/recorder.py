@@ -227,6 +227,40 @@ class RecorderNode(Node):
         else:
             self.writer.write_message(topic, msg, log_time_ns)
 
+    def ready(self) -> bool:
+        """
+        Whether recording is under way for every topic named in ``topics``.
+
+        Re-scans the graph, then checks that each listed topic is subscribed and matched to at
+        least one publisher (with only ``topic_regex``, or nothing, selected: after the first
+        scan). An in-process graph waits for this before it starts publishing.
+        """
+        self.scan()
+        for topic in self.topic_names:
+            sub = self._subs.get(topic)
+            if sub is None:
+                return False
+            count = getattr(sub, 'get_publisher_count', None)
+            if count is not None and count() < 1:
+                return False
+        return True
+
+    @property
+    def pending(self) -> int:
+        """
+        Messages received but not yet handed to the bag writer: always 0.
+
+        Every message is written in its subscription callback. Messages still queued in DDS
+        are invisible to the node; to know that the recorder has caught up with a publisher,
+        compare :attr:`counts` with the number published.
+        """
+        return 0
+
+    @property
+    def counts(self) -> dict[str, int]:
+        """Messages written per topic so far."""
+        return self.writer.counts
+
     @property
     def recorded_topics(self) -> dict[str, str]:
         """Topic -> type of everything in the bag so far."""
