@@ -38,7 +38,7 @@ from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Float64
 
 __all__ = [
-    'battery_from_budget', 'battery_state', 'clock', 'diagnostic_array', 'float64', 'hook_imu', 'joint_state',
+    'battery_from_budget', 'battery_from_storage', 'battery_state', 'clock', 'diagnostic_array', 'float64', 'hook_imu', 'joint_state',
     'stamp_to_s', 'time_from_s', 'time_from_ns', 'joint_sample',
 ]
 
@@ -138,22 +138,31 @@ def battery_state(t_s: float, *, voltage_v: float, soc_frac: float, capacitance_
 
 
 def battery_from_budget(t_s: float, budget: Any, params: Any) -> BatteryState:
+    """``sensor_msgs/BatteryState`` from a :class:`crane_ehs.core.budget.SensorNodeBudget`."""
+    return battery_from_storage(t_s, params, voltage_v=budget.storage_voltage_v,
+                                soc_frac=budget.soc_frac, charging=budget.charging,
+                                output_enabled=budget.output_enabled, v_max_v=budget.v_max_v)
+
+
+def battery_from_storage(t_s: float, params: Any, *, voltage_v: float, soc_frac: float,
+                         charging: bool, output_enabled: bool,
+                         v_max_v: float) -> BatteryState:
     """
-    ``sensor_msgs/BatteryState`` from a :class:`crane_ehs.core.budget.SensorNodeBudget`.
+    ``sensor_msgs/BatteryState`` for the storage described by ``params``
+    (:class:`crane_ehs.core.budget.SensorNodeParams`).
 
     A supercapacitor reports charge C·V and capacity C·V_max [A·h]; a cell reports its
     state of charge times its capacity.
     """
     st = params.storage
     if st.kind == 'supercap':
-        return battery_state(t_s, voltage_v=budget.storage_voltage_v, soc_frac=budget.soc_frac,
-                             capacitance_f=st.supercap.capacitance_f, v_max_v=budget.v_max_v,
-                             charging=budget.charging, output_enabled=budget.output_enabled)
+        return battery_state(t_s, voltage_v=voltage_v, soc_frac=soc_frac,
+                             capacitance_f=st.supercap.capacitance_f, v_max_v=v_max_v,
+                             charging=charging, output_enabled=output_enabled)
     cap_ah = st.cell.capacity_c / 3600.0
-    return battery_state(t_s, voltage_v=budget.storage_voltage_v, soc_frac=budget.soc_frac,
-                         capacitance_f=None, v_max_v=budget.v_max_v, charging=budget.charging,
-                         output_enabled=budget.output_enabled,
-                         charge_ah=budget.soc_frac * cap_ah, capacity_ah=cap_ah)
+    return battery_state(t_s, voltage_v=voltage_v, soc_frac=soc_frac, capacitance_f=None,
+                         v_max_v=v_max_v, charging=charging, output_enabled=output_enabled,
+                         charge_ah=soc_frac * cap_ah, capacity_ah=cap_ah)
 
 
 def hook_imu(t_s: float, accel_up_m_per_s2: float, frame_id: str = 'bottom_block') -> Imu:

@@ -1,0 +1,302 @@
+"""Run the harvester and the sensor-node budget offline on recorded crane motion.
+
+SOURCE is a bag (rosbag2 directory or .mcap) or a CSV file. The mapping says where the
+bottom-sheave motion is: a JointState topic and joint (default /crane/joint_states,
+bottom_block_sheave), a Float64 angle or speed topic, CSV columns, or a hoist (hook) speed
+converted through the reeving (rate = v / R4); with scale and offset for encoder units.
+
+Writes DIR/harvest (a bag with ehs/voltage, ehs/power, ehs/energy and sensor_node/battery),
+DIR/harvest.csv, DIR/analyze.png and DIR/summary.json, and prints the summary.
+
+Examples:
+  crane-ehs analyze out/bag --out out/analysis
+  crane-ehs analyze encoder.csv --kind angle --angle-column deg --scale 0.0174533
+  crane-ehs analyze log.csv --kind hook_speed --rate-column hook_m_s
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ['add_arguments', 'load_motion', 'run']
+
+_FLAGS = {
+    'kind': str, 'topic': str, 'joint_name': str, 'time_column': str, 'angle_column': str,
+    'rate_column': str, 'time_scale': float, 'scale': float, 'offset': float,
+    'sheave_radius_m': float, 'max_gap_s': float,
+}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``crane-ehs analyze``."""
+    parser.add_argument('source', help='bag directory, .mcap file or .csv file')
+    parser.add_argument('--out', default='out/analysis', metavar='DIR',
+                        help='output directory (default: out/analysis)')
+    parser.add_argument('--config', metavar='FILE',
+                        help='ROS 2 parameter file for the harvester and sensor node '
+                        '(default: installed config/crane.yaml)')
+    parser.add_argument('--mapping', metavar='FILE',
+                        help='YAML with the motion mapping (keys as the flags below); '
+                        'flags override it')
+    g = parser.add_argument_group('motion mapping')
+    g.add_argument('--kind', choices=('joint_state', 'angle', 'speed', 'hook_speed'))
+    g.add_argument('--topic', help='bag topic (JointState, or Float64 for angle/speed)')
+    g.add_argument('--joint', dest='joint_name', help='JointState joint name')
+    g.add_argument('--time-column', help='CSV time column (default t_s)')
+    g.add_argument('--angle-column', help='CSV angle column')
+    g.add_argument('--rate-column', help='CSV rate / speed column')
+    g.add_argument('--time-scale', type=float, help='seconds per time unit (1e-3 for ms)')
+    g.add_argument('--scale', type=float,
+                   help='SI per signal unit (pi/180 for degrees; m/s per unit for hook speed)')
+    g.add_argument('--offset', type=float, help='added after scaling [rad, rad/s or m/s]')
+    g.add_argument('--sheave-radius', dest='sheave_radius_m', type=float,
+                   help='bottom sheave radius R4 [m] for hook_speed (default 0.14)')
+    g.add_argument('--max-gap', dest='max_gap_s', type=float,
+                   help='gaps longer than this [s] are not integrated (default 0.1)')
+    parser.add_argument('--record-rate', type=float, default=100.0, metavar='HZ',
+                        help='rate of the ehs/* topics in the output bag [Hz] (default 100)')
+    parser.add_argument('--overwrite', action='store_true', help='replace DIR/harvest')
+    parser.add_argument('--no-plot', action='store_true', help='skip the PNG')
+
+
+def _mapping(args: argparse.Namespace):
+    from crane_ehs.core.motion import MotionMapping
+    from crane_ehs.core.params import load_yaml_section
+
+    data: dict[str, Any] = {}
+    if args.mapping:
+        data.update(load_yaml_section(args.mapping))
+    for key in _FLAGS:
+        v = getattr(args, key, None)
+        if v is not None:
+            data[key] = v
+    return MotionMapping.from_dict(data, where=args.mapping or 'mapping')
+
+
+def _read_csv(path: Path, mapping) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+    import csv
+
+    with path.open(newline='') as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        msg = f'{path}: empty CSV'
+        raise ValueError(msg)
+    header = [h.strip() for h in rows[0]]
+
+    def col(name: str, required: bool) -> np.ndarray | None:
+        if name not in header:
+            if required:
+                msg = f'{path}: no column {name!r}; columns: {header}'
+                raise ValueError(msg)
+            return None
+        i = header.index(name)
+        out = np.full(len(rows) - 1, np.nan)
+        for k, r in enumerate(rows[1:]):
+            try:
+                out[k] = float(r[i]) if i < len(r) and r[i].strip() else np.nan
+            except ValueError:
+                out[k] = np.nan  # unparsable cell: rejected later as non-finite, and counted
+        return out
+
+    t = col(mapping.time_column, True)
+    need_angle = mapping.kind in ('joint_state', 'angle')
+    need_rate = mapping.kind != 'angle'
+    return t, col(mapping.angle_column, need_angle), col(mapping.rate_column, need_rate)
+
+
+def _read_bag(path: Path, mapping):
+    from crane_ehs.bag import BagReader
+
+    with BagReader(path) as r:
+        if mapping.topic not in r.topics:
+            msg = f'{path}: no topic {mapping.topic!r}; topics: {sorted(r.topics)}'
+            raise ValueError(msg)
+        typ = r.topics[mapping.topic].msg_type
+        t, a, v = [], [], []
+        if mapping.kind == 'joint_state':
+            if typ != 'sensor_msgs/msg/JointState':
+                msg = f'{mapping.topic} is {typ}; kind joint_state needs sensor_msgs/msg/JointState'
+                raise ValueError(msg)
+            for _, _log, m in r.messages(mapping.topic):
+                t.append(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)
+                names = list(m.name)
+                if mapping.joint_name in names:
+                    i = names.index(mapping.joint_name)
+                    a.append(m.position[i] if i < len(m.position) else np.nan)
+                    v.append(m.velocity[i] if i < len(m.velocity) else np.nan)
+                else:
+                    a.append(np.nan)
+                    v.append(np.nan)
+            if t and np.all(np.isnan(a)):
+                msg = (f'{mapping.topic}: joint {mapping.joint_name!r} never appears; '
+                       f'joints: {names}')
+                raise ValueError(msg)
+            return np.array(t), np.array(a), np.array(v)
+        if typ != 'std_msgs/msg/Float64':
+            msg = f'{mapping.topic} is {typ}; kind {mapping.kind} needs std_msgs/msg/Float64'
+            raise ValueError(msg)
+        for _, log_ns, m in r.messages(mapping.topic):
+            t.append(log_ns * 1e-9)
+            a.append(m.data)
+        t, x = np.array(t), np.array(a)
+        return (t, x, None) if mapping.kind == 'angle' else (t, None, x)
+
+
+def load_motion(source: str | Path, mapping) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sheave ``(t_s, angle_rad, rate_rad_per_s)`` from a bag or CSV, per ``mapping``."""
+    from crane_ehs.core.motion import sheave_motion
+
+    path = Path(source)
+    if not path.exists():
+        msg = f'{path}: no such file or bag directory'
+        raise ValueError(msg)
+    if path.suffix.lower() == '.csv':
+        t, a, r = _read_csv(path, mapping)
+    else:
+        t, a, r = _read_bag(path, mapping)
+        mapping = mapping.replace(time_scale=1.0)  # bag stamps are seconds already
+    return sheave_motion(t, a, r, mapping=mapping)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Execute ``crane-ehs analyze``."""
+    import shutil
+
+    from crane_ehs.core.motion import harvest_from_motion
+    from crane_ehs.simulation import ChainConfig
+
+    mapping = _mapping(args)
+    cfg = ChainConfig.load(args.config)
+    t, a, r = load_motion(args.source, mapping)
+    res = harvest_from_motion(t, a, r, ehs=cfg.ehs, sensor=cfg.sensor,
+                              max_gap_s=mapping.max_gap_s)
+    out = Path(args.out)
+    bag_dir = out / 'harvest'
+    if bag_dir.exists():
+        if not args.overwrite:
+            msg = f'{bag_dir} exists; pass --overwrite or choose another --out'
+            raise ValueError(msg)
+        shutil.rmtree(bag_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    _write_bag(bag_dir, res, cfg, mapping, args)
+    _write_csv(out / 'harvest.csv', res)
+    summary = res.summary()
+    summary.update({'source': str(args.source), 'mapping': mapping.to_dict(),
+                    'bag': str(bag_dir)})
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2) + '\n')
+    where = 'csv columns' if str(args.source).lower().endswith('.csv') else mapping.topic
+    print(f'source               {args.source} ({mapping.kind}, {where})')
+    print(f'duration             {summary["duration_s"]:.1f} s, {res.segments} segment(s)')
+    print(f'energy harvested     {summary["energy_harvested_j"] * 1e3:.4f} mJ')
+    print(f'mean / peak power    {summary["mean_power_w"] * 1e6:.2f} uW / '
+          f'{summary["peak_power_w"] * 1e6:.1f} uW')
+    print(f'sensor uptime        {100 * summary["sensor_uptime_frac"]:.1f} %')
+    print(f'measurements         {summary["measurements_done"]} made, '
+          f'{summary["measurements_missed"]} missed')
+    rejected = {k: v for k, v in res.gate_counts.items() if k.startswith('rejected') and v}
+    used = res.gate_counts['accepted'] + res.gate_counts['resynced_after_gap']
+    print(f'samples              {used} used, rejected: {rejected or "none"}')
+    print(f'bag                  {bag_dir}')
+    if not args.no_plot:
+        png = _plot(out / 'analyze.png', res, cfg)
+        print(f'plot                 {png}')
+    return 0
+
+
+def _decimate(n: int, max_rows: int) -> slice:
+    return slice(0, n, max(1, n // max_rows))
+
+
+def _write_csv(path: Path, res) -> None:
+    b = res.budget
+    sel = _decimate(res.t_s.size, 200_000)
+    cols = {
+        't_s': res.t_s, 'sheave_angle_rad': res.angle_rad,
+        'sheave_rate_rad_per_s': res.rate_rad_per_s, 'voltage_v': res.voltage_v,
+        'power_w': res.power_w, 'energy_j': res.energy_j,
+        'storage_voltage_v': b.storage_voltage_v, 'output_enabled': b.output_enabled,
+        'measurements_done': b.measurements_done,
+    }
+    arr = np.column_stack([np.asarray(v, dtype=float)[sel] for v in cols.values()])
+    np.savetxt(path, arr, delimiter=',', header=','.join(cols), comments='', fmt='%.9g')
+
+
+def _write_bag(bag_dir: Path, res, cfg, mapping, args) -> None:
+    from rclpy.qos import QoSProfile
+
+    from crane_ehs import conversions
+    from crane_ehs.bag import BagWriter
+    from crane_ehs.cdr import encode_float64
+    from crane_ehs.core.budget import SensorNodeBudget
+    from crane_ehs.nodes.common import coupling_qos
+
+    prov = cfg.provenance()
+    prov.update({'analyze_source': str(args.source), 'analyze_mapping': json.dumps(
+        mapping.to_dict(), sort_keys=True)})
+    t_ns = np.round(res.t_s * 1e9).astype(np.int64)
+    # Decimate to the record rate by time, keeping the last sample (the final energy).
+    keep = np.unique(np.append(np.searchsorted(
+        res.t_s, np.arange(res.t_s[0], res.t_s[-1], 1.0 / args.record_rate)), t_ns.size - 1))
+    b = res.budget
+    v_max = SensorNodeBudget(cfg.sensor).v_max_v  # full-storage voltage of this design
+    with BagWriter(bag_dir, custom_data=prov, metadata={'crane_ehs': prov}) as w:
+        for name in ('voltage', 'power', 'energy'):
+            w.add_topic(f'/crane/ehs/{name}', 'std_msgs/msg/Float64',
+                        offered_qos_profiles=[coupling_qos()])
+        w.add_topic('/crane/sensor_node/battery', 'sensor_msgs/msg/BatteryState',
+                    offered_qos_profiles=[QoSProfile(depth=10)])
+        streams = [encode_float64(x[keep]) for x in (res.voltage_v, res.power_w, res.energy_j)]
+        period = cfg.sensor_node.battery_period_s
+        batt = np.searchsorted(b.t_s, np.arange(b.t_s[0], b.t_s[-1] + 1e-12, period)).tolist()
+        k = 0
+        for j, i in enumerate(keep.tolist()):
+            tn = int(t_ns[i])
+            # Battery states interleaved in log-time order with the harvester streams.
+            while k < len(batt) and t_ns[batt[k]] <= tn:
+                bi = batt[k]
+                w.write_message('/crane/sensor_node/battery', conversions.battery_from_storage(
+                    float(b.t_s[bi]), cfg.sensor, voltage_v=float(b.storage_voltage_v[bi]),
+                    soc_frac=float(b.soc_frac[bi]), charging=bool(b.charging[bi]),
+                    output_enabled=bool(b.output_enabled[bi]), v_max_v=v_max), int(t_ns[bi]))
+                k += 1
+            for name, blobs in zip(('voltage', 'power', 'energy'), streams):
+                w.write(f'/crane/ehs/{name}', blobs[j], tn)
+
+
+def _plot(png: Path, res, cfg) -> Path:
+    import matplotlib
+
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    sel = _decimate(res.t_s.size, 50_000)
+    t = res.t_s[sel]
+    b = res.budget
+    fig, ax = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
+    ax[0].plot(t, res.rate_rad_per_s[sel], lw=0.8)
+    ax[0].set_ylabel('sheave speed\n[rad/s]')
+    ax[1].plot(t, res.voltage_v[sel], lw=0.4, color='tab:orange')
+    ax[1].set_ylabel('piezo voltage\n[V]')
+    ax[2].plot(t, res.energy_j[sel] * 1e3, color='k')
+    ax[2].set_ylabel('harvested\n[mJ]')
+    ax[3].plot(b.t_s[sel], b.storage_voltage_v[sel], color='tab:green', label='storage [V]')
+    p = cfg.sensor.pmic
+    ax[3].axhline(p.v_ok_high_v, color='grey', ls='--', lw=0.6)
+    ax[3].axhline(p.v_ok_low_v, color='grey', ls=':', lw=0.6)
+    ax[3].set_ylabel('storage\n[V]')
+    ax3b = ax[3].twinx()
+    ax3b.plot(b.t_s[sel], b.measurements_done[sel], color='tab:red', drawstyle='steps-post')
+    ax3b.set_ylabel('measurements\n(cumulative)', color='tab:red')
+    ax[3].set_xlabel('time [s]')
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.suptitle('crane_ehs analyze: harvest from recorded sheave motion')
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return png
