@@ -79,6 +79,19 @@ def test_own_reader_returns_every_message_equal(bag):
     assert not r.truncated
 
 
+def test_fallback_decoder_from_the_stored_schema(bag, monkeypatch):
+    import crane_ehs.bag.reader as reader_mod
+
+    path, sched, _ = bag
+    # As if no message package were installed: decode with mcap-ros2-support from the schema.
+    monkeypatch.setattr(reader_mod, 'message_class', lambda msg_type: None)
+    got = list(BagReader(path).messages())
+    assert len(got) == len(sched)
+    for (topic, _ns, msg), (_, i, t) in zip(got, sched):
+        assert not hasattr(msg, 'get_fields_and_field_types')  # not an rclpy class
+        _same(msg, S.make(topic, i, t))
+
+
 def test_filters_by_topic_and_inclusive_time_range(bag):
     path, sched, _ = bag
     r = BagReader(path)

@@ -486,8 +486,18 @@ def message_class(msg_type: str) -> type | None:
     """
     The installed rclpy message class of ``pkg/msg/Type``, or ``None`` if it does not import.
 
-    This is what ``rosidl_runtime_py.utilities.get_message`` does, without that package.
+    Uses ``rosidl_runtime_py.utilities.get_message`` when that package is installed, and
+    otherwise imports ``pkg.msg`` itself (which is all ``get_message`` does).
     """
+    try:
+        from rosidl_runtime_py.utilities import get_message
+    except ImportError:
+        get_message = None
+    if get_message is not None:
+        try:
+            return get_message(msg_type)
+        except (AttributeError, ImportError, ValueError):
+            return None
     parts = msg_type.split('/')
     if len(parts) == 2:
         parts = [parts[0], 'msg', parts[1]]
