@@ -171,31 +171,32 @@ class HoistSamples:
 
 
 def _samples_from(t, x, dx, aux, phase_index, inertia) -> HoistSamples:
+    # Views into the freshly allocated output blocks of one advance() call: no copies.
     pos = x[:, hk.I_POS:hk.I_POS + hk.N_JOINT]
     vel = x[:, hk.I_VEL:hk.I_VEL + hk.N_JOINT]
     acc = dx[:, hk.I_VEL:hk.I_VEL + hk.N_JOINT]
     return HoistSamples(
         t_s=t,
-        load_position_m=pos[:, hk.J_LOAD].copy(),
-        load_velocity_m_per_s=vel[:, hk.J_LOAD].copy(),
-        load_acceleration_m_per_s2=acc[:, hk.J_LOAD].copy(),
-        girder_deflection_m=pos[:, hk.J_GIRDER].copy(),
-        girder_velocity_m_per_s=vel[:, hk.J_GIRDER].copy(),
-        girder_acceleration_m_per_s2=acc[:, hk.J_GIRDER].copy(),
-        motor_torque_n_m=x[:, hk.I_MN].copy(),
-        motor_speed_rad_per_s=vel[:, hk.J_ROTOR].copy(),
-        drum_angle_rad=pos[:, hk.J_DRUM].copy(),
-        drum_speed_rad_per_s=vel[:, hk.J_DRUM].copy(),
-        sheave_angle_rad=pos[:, hk.J_SHEAVE].copy(),
-        sheave_velocity_rad_per_s=vel[:, hk.J_SHEAVE].copy(),
-        sheave_acceleration_rad_per_s2=acc[:, hk.J_SHEAVE].copy(),
-        rope_force_1_n=aux[:, hk.A_ROPE1].copy(),
-        rope_force_2_n=aux[:, hk.A_ROPE2].copy(),
-        ground_force_n=aux[:, hk.A_GROUND].copy(),
-        brake_torque_n_m=aux[:, hk.A_BRAKE].copy(),
+        load_position_m=pos[:, hk.J_LOAD],
+        load_velocity_m_per_s=vel[:, hk.J_LOAD],
+        load_acceleration_m_per_s2=acc[:, hk.J_LOAD],
+        girder_deflection_m=pos[:, hk.J_GIRDER],
+        girder_velocity_m_per_s=vel[:, hk.J_GIRDER],
+        girder_acceleration_m_per_s2=acc[:, hk.J_GIRDER],
+        motor_torque_n_m=x[:, hk.I_MN],
+        motor_speed_rad_per_s=vel[:, hk.J_ROTOR],
+        drum_angle_rad=pos[:, hk.J_DRUM],
+        drum_speed_rad_per_s=vel[:, hk.J_DRUM],
+        sheave_angle_rad=pos[:, hk.J_SHEAVE],
+        sheave_velocity_rad_per_s=vel[:, hk.J_SHEAVE],
+        sheave_acceleration_rad_per_s2=acc[:, hk.J_SHEAVE],
+        rope_force_1_n=aux[:, hk.A_ROPE1],
+        rope_force_2_n=aux[:, hk.A_ROPE2],
+        ground_force_n=aux[:, hk.A_GROUND],
+        brake_torque_n_m=aux[:, hk.A_BRAKE],
         phase_index=np.asarray(phase_index, dtype=np.int64),
-        joint_position=pos.copy(),
-        joint_velocity=vel.copy(),
+        joint_position=pos,
+        joint_velocity=vel,
         joint_effort=acc * inertia,
     )
 
@@ -506,6 +507,9 @@ class HoistSimulator:
             elif ph.end in ('duration', 'height') and \
                     self._t >= self._phase_t0 + limit - 1e-9 * max(1.0, self._t):
                 self._next_phase('duration elapsed' if ph.end == 'duration' else 'timeout')
+        for arr in (t_out, out_x, out_dx, out_aux, ph_out):
+            # The sample series are views into these blocks; keep them immutable.
+            arr.flags.writeable = False
         return _samples_from(t_out, out_x, out_dx, out_aux, ph_out, self._inertia)
 
     # -- energy -----------------------------------------------------------------------------
