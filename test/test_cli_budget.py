@@ -37,6 +37,9 @@ def test_example_trace_writes_csv_png_and_summary(tmp_path, capsys):
     assert float(rows[-1]['t_s']) == t[-1]
     assert int(rows[-1]['measurements_done']) == ref['measurements_done']
     assert {r['load_state'] for r in rows} <= {'off', 'sleep', 'measure', 'transmit'}
+    # The cumulative account travels with the rows and ends at the summary's totals.
+    for key in ('harvested_j', 'delivered_j', 'leakage_j', 'stored_delta_j'):
+        assert float(rows[-1][key]) == pytest.approx(summary[key], rel=1e-8, abs=1e-15)
     assert f'{ref["measurements_done"]} completed' in text
 
 

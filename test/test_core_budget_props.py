@@ -130,6 +130,15 @@ def test_invariants_on_random_traces(p, tr):
     assert abs(stored - led['stored_delta_j']) <= 1e-9 * scale + tol_round
     losses = sum(led[k] for k in FLOWS)
     assert abs(led['harvested_j'] - stored - losses) <= 1e-3 * scale + tol_round
+    # ... and at every recorded point of the cumulative account, which only grows.
+    ser = out.ledger_series
+    assert out.ledger_index[0] == 0 and out.ledger_index[-1] == t.size - 1
+    assert ser['harvested_j'][-1] == led['harvested_j']
+    rows_losses = sum(ser[k] for k in FLOWS)
+    gap = ser['harvested_j'] - ser['stored_delta_j'] - rows_losses
+    assert (np.abs(gap) <= 1e-3 * scale + tol_round).all()
+    for k in ['harvested_j', *FLOWS]:
+        assert (np.diff(ser[k]) >= -tol_round).all(), k
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])

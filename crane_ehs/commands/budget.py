@@ -5,7 +5,8 @@ Reads a CSV trace with columns t_s, power_w (optionally input_voltage_v; power h
 between samples), runs the PMIC / storage / duty-cycled load model of crane_ehs.core.budget
 and writes into --out:
 
-  budget.csv     time series (decimated to --max-rows rows for long traces)
+  budget.csv     time series with the cumulative energy account (every k-th sample and the
+                 last, k chosen so that at most --max-rows rows are written)
   budget.png     storage voltage with thresholds, output enable / load state, cumulative
                  measurements completed and missed, harvested power
   summary.json   uptime fraction, measurements per hour, energy account [J]
@@ -94,19 +95,30 @@ def decimate_indices(n: int, max_rows: int) -> np.ndarray:
     return idx
 
 
-def write_csv(trace, path: Path, max_rows: int) -> int:
-    """Write the time series; returns the number of data rows."""
-    from crane_ehs.core.budget import LOAD_STATES
+def write_csv(trace, path: Path) -> int:
+    """
+    Write the time series at the samples where the run recorded its energy account.
 
-    idx = decimate_indices(trace.t_s.size, max_rows)
+    Columns: the state at ``t_s`` and the cumulative energy account [J] up to ``t_s``.
+    Returns the number of data rows.
+    """
+    from crane_ehs.core.budget import LEDGER_KEYS, LOAD_STATES
+
+    idx = trace.ledger_index
     names = np.asarray(LOAD_STATES)[trace.load_state[idx]]
+    keys = LEDGER_KEYS[:8]
+    account = np.column_stack([trace.ledger_series[k] for k in keys])
     with open(path, 'w') as f:
         f.write('t_s,power_w,storage_voltage_v,soc_frac,output_enabled,load_state,charging,'
-                'measurements_done,measurements_missed\n')
-        f.writelines(f'{trace.t_s[i]:.6f},{trace.power_w[i]:.6e},{trace.storage_voltage_v[i]:.6f},'
+                'measurements_done,measurements_missed,' + ','.join(keys) + '\n')
+        for j, i in enumerate(idx):
+            energies = ','.join(f'{x:.9e}' for x in account[j])
+            f.write(
+                f'{trace.t_s[i]:.6f},{trace.power_w[i]:.6e},{trace.storage_voltage_v[i]:.6f},'
                 f'{trace.soc_frac[i]:.6f},{int(trace.output_enabled[i])},{names[j]},'
                 f'{int(trace.charging[i])},{trace.measurements_done[i]},'
-                f'{trace.measurements_missed[i]}\n' for j, i in enumerate(idx))
+                f'{trace.measurements_missed[i]},{energies}\n'
+            )
     return int(idx.size)
 
 
@@ -141,10 +153,12 @@ def run(args: argparse.Namespace) -> int:
 
     params = _params(args)
     t, p, vin = load_trace_csv(args.trace)
-    trace = run_budget(t, p, params, input_voltage_v=vin)
+    idx = decimate_indices(t.size, args.max_rows)
+    stride = int(idx[1] - idx[0]) if idx.size > 1 else 1
+    trace = run_budget(t, p, params, input_voltage_v=vin, ledger_stride=stride)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    rows = write_csv(trace, out / 'budget.csv', args.max_rows)
+    rows = write_csv(trace, out / 'budget.csv')
     summary = trace.summary()
     with open(out / 'summary.json', 'w') as f:
         json.dump({'trace': str(args.trace), 'samples': int(t.size), 'csv_rows': rows,

@@ -366,6 +366,12 @@ class BudgetTrace:
         Cumulative counts.
     ledger : dict
         Final energy account [J], keys :data:`LEDGER_KEYS`.
+    ledger_index : ndarray of int64, shape (m,)
+        Sample indices at which the cumulative account was recorded (always includes the
+        first and the last sample).
+    ledger_series : dict of ndarray, shape (m,)
+        Cumulative account [J] at ``t_s[ledger_index]``, every key of :data:`LEDGER_KEYS`
+        but ``residual_j``.
     uptime_s : float
         Time with the output enabled [s].
     params : SensorNodeParams
@@ -381,6 +387,8 @@ class BudgetTrace:
     measurements_missed: np.ndarray
     charging: np.ndarray
     ledger: dict[str, float]
+    ledger_index: np.ndarray
+    ledger_series: dict[str, np.ndarray]
     uptime_s: float
     params: SensorNodeParams
 
@@ -444,6 +452,7 @@ def run_budget(
     params: SensorNodeParams | None = None,
     *,
     input_voltage_v: np.ndarray | None = None,
+    ledger_stride: int | None = None,
 ) -> BudgetTrace:
     """
     Evaluate a node design on a harvested-power trace.
@@ -459,6 +468,9 @@ def run_budget(
     input_voltage_v : array_like, shape (n,), optional
         Harvester input voltage [V], held like ``power_w``; enables the input-voltage
         thresholds of cold start and main charger.
+    ledger_stride : int, optional
+        Record the cumulative energy account at every ``ledger_stride``-th sample and the last
+        one (default: ``ceil(n / 10000)``, at most ~10 000 rows).
 
     Returns
     -------
@@ -511,8 +523,16 @@ def run_budget(
     out_done = np.empty(n, dtype=np.int64)
     out_missed = np.empty(n, dtype=np.int64)
     out_charging = np.empty(n, dtype=np.bool_)
+    stride = -(-n // 10_000) if ledger_stride is None else int(ledger_stride)
+    if stride < 1:
+        msg = f'ledger_stride = {ledger_stride!r} must be >= 1'
+        raise ValueError(msg)
+    led_idx = np.arange(0, n, stride)
+    if led_idx[-1] != n - 1:
+        led_idx = np.append(led_idx, n - 1)
+    out_led = np.empty((led_idx.size, 8))
     _k.run_trace(st, *pk.args(), t, p, vin, has_vin, out_v, out_soc, out_en, out_state,
-                 out_done, out_missed, out_charging)
+                 out_done, out_missed, out_charging, stride, out_led)
     return BudgetTrace(
         t_s=t,
         power_w=p,
@@ -524,6 +544,8 @@ def run_budget(
         measurements_missed=out_missed,
         charging=out_charging,
         ledger=_ledger(st),
+        ledger_index=led_idx,
+        ledger_series={k: out_led[:, c] for c, k in enumerate(LEDGER_KEYS[:8])},
         uptime_s=float(st[_k.S_UPTIME]),
         params=params,
     )

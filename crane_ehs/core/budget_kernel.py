@@ -311,24 +311,28 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
         p_draw = p_load / pa[P_ETA_BUCK]
         p_net = p_acc - p_draw - pq
         i_t = _terminal_current(p_net, v, r)
-        if i_t < 0.0 and phase != OFF:
-            if phase == MEASURE or phase == TRANSMIT:
-                st[S_MISSED] += 1.0
-                st[S_PHASE] = SLEEP
-                phase = SLEEP
+        # Undervoltage protection: a burst that sags the terminal below V_BAT_UV (or that the
+        # element cannot deliver at all) disconnects the load and loses the cycle.
+        if (phase == MEASURE or phase == TRANSMIT) and (
+            i_t < 0.0 or (p_net < 0.0 and v - i_t * r < pa[P_V_UV])
+        ):
+            st[S_MISSED] += 1.0
+            st[S_PHASE] = SLEEP
+            st[S_PHASE_LEFT] = 0.0
+            phase = SLEEP
             i_load = _state_current(phase, pa)
             p_load = pa[P_V_OUT] * i_load
             p_draw = p_load / pa[P_ETA_BUCK]
             p_net = p_acc - p_draw - pq
             i_t = _terminal_current(p_net, v, r)
-            if i_t < 0.0:
-                st[S_ENABLED] = 0.0
-                st[S_PHASE] = OFF
-                phase = OFF
-                p_load = 0.0
-                p_draw = 0.0
-                p_net = p_acc - pq
-                i_t = _terminal_current(p_net, v, r)
+        if i_t < 0.0 and phase == SLEEP:
+            st[S_ENABLED] = 0.0
+            st[S_PHASE] = OFF
+            phase = OFF
+            p_load = 0.0
+            p_draw = 0.0
+            p_net = p_acc - pq
+            i_t = _terminal_current(p_net, v, r)
         if i_t < 0.0:
             # Only the PMIC's own draw is left and even that cannot be carried (v ~ 0).
             pq = 0.0
@@ -428,15 +432,22 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
     return completed
 
 
+LEDGER_COLUMNS = (S_HARVESTED, -1, S_DELIVERED, S_CONV, S_SHED, S_LEAK, S_QUIESCENT, S_ESR)
+
+
 @numba.njit(cache=True)
 def run_trace(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, t, p, vin, has_vin,
-              out_v, out_soc, out_en, out_state, out_done, out_missed, out_charging):
+              out_v, out_soc, out_en, out_state, out_done, out_missed, out_charging,
+              stride, out_led):
     """
     Batch evaluation: ``p[i]`` (and ``vin[i]``) hold over ``[t[i], t[i+1])``.
 
-    Writes the state at every ``t[i]`` into the ``out_*`` arrays (shape ``(n,)``).
+    Writes the state at every ``t[i]`` into the ``out_*`` arrays (shape ``(n,)``) and the
+    cumulative energy account at every ``stride``-th sample and the last one into the rows of
+    ``out_led`` (columns in :data:`LEDGER_COLUMNS` order; -1 is the stored-energy change).
     """
     n = t.shape[0]
+    j = 0
     for i in range(n):
         if i > 0:
             advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum,
@@ -448,3 +459,8 @@ def run_trace(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, t, p, vi
         out_done[i] = np.int64(st[S_DONE])
         out_missed[i] = np.int64(st[S_MISSED])
         out_charging[i] = st[S_CHARGING] == 1.0
+        if i % stride == 0 or i == n - 1:
+            for c in range(8):
+                col = LEDGER_COLUMNS[c]
+                out_led[j, c] = st[S_E] - st[S_E0] if col < 0 else st[col]
+            j += 1
