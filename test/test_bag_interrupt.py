@@ -137,6 +137,22 @@ def test_sigkill_loses_at_most_the_open_chunk(tmp_path):
     assert flushed <= info['message_count'] <= r.message_count
     assert info['starting_time']['nanoseconds_since_epoch'] == 0
 
+    # Other tools refuse the unfinished file; the recovered copy opens everywhere.
+    from rosbags.rosbag2 import Reader
+
+    from crane_ehs.bag import recover
+
+    with pytest.raises(Exception):  # noqa: B017, PT011 - rosbags' own error type
+        with Reader(path) as rr:
+            list(rr.messages())
+    assert recover(path, tmp_path / 'fixed') == len(values)
+    with Reader(tmp_path / 'fixed') as rr:
+        assert rr.message_count == len(values)
+    fixed = BagReader(tmp_path / 'fixed')
+    assert not fixed.truncated and fixed.custom_data['mode'] == 'kill'
+    assert [m.data for _, _, m in fixed.messages()] == values
+    assert fixed.custom_data['crane_ehs.recovered_from'] == str(path)
+
 
 @pytest.fixture
 def finished(tmp_path):

@@ -1,9 +1,10 @@
 """Show what a bag holds: files, duration, topics with types and counts, custom_data.
 
 Like ``ros2 bag info``; works on bag directories and bare .mcap files, and on interrupted
-recordings (it says how much was recoverable)::
+recordings (it says how much was recoverable; --recover OUT rewrites them as a finished bag)::
 
     crane-ehs bag-info out/run
+    crane-ehs bag-info crashed_run --recover crashed_run_fixed
 """
 
 from __future__ import annotations
@@ -21,6 +22,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``crane-ehs bag-info``."""
     parser.add_argument('bag', help='bag directory or .mcap file')
     parser.add_argument('--json', action='store_true', help='print the summary as JSON')
+    parser.add_argument('--recover', metavar='OUT', default=None,
+                        help='also copy the readable messages into a new, finished bag OUT '
+                             '(for interrupted recordings other tools refuse)')
 
 
 def _size(n: float) -> str:
@@ -105,4 +109,9 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write('\n')
     else:
         print(format_info(info))
+    if args.recover:
+        from crane_ehs.bag import recover
+
+        n = recover(args.bag, args.recover)
+        print(f'recovered {n} messages into {args.recover}', file=sys.stderr)
     return 0
