@@ -161,3 +161,37 @@ def test_replay_command_process_drives_a_subscriber(graph, bag):
     assert proc.returncode == 0 and b'replayed 10 messages' in out, out.decode()
     assert [m.position[0] for m in joints.messages] == [pytest.approx(0.1 * i)
                                                         for i in range(10)]
+
+
+def test_replayed_sheave_stream_drives_the_harvester_node(graph, tmp_path):
+    from crane_ehs.nodes.ehs_node import EhsNode
+
+    # 200 ms of a sheave turning at 12 rad/s, sampled at 1 kHz, as a crane's encoder might give.
+    path = tmp_path / 'sheave'
+    n = 200
+    with BagWriter(path) as w:
+        w.add_topic('/real_crane/joint_states', 'sensor_msgs/msg/JointState')
+        for i in range(n):
+            t = T0 + i * 1_000_000
+            w.write_message('/real_crane/joint_states', JointState(
+                header=_header(t), name=['bottom_block_sheave'], position=[12.0 * i * 1e-3],
+                velocity=[12.0]), t)
+    ehs = graph.add(EhsNode)
+    energy = graph.probe('/crane/ehs/energy', Float64, QoSProfile(depth=1000))
+    node = graph.add(ReplayNode, params={
+        'bag': str(path), 'rate': 10.0, 'autostart': False, 'publish_clock': False,
+        'remap': ['/real_crane/joint_states:=/crane/joint_states']})
+    assert graph.wait_for_subscribers(node.topic_publishers['/real_crane/joint_states'])
+    assert graph.wait_for_subscribers(ehs._pub_e)
+    node.start()
+    assert graph.spin_until(lambda: len(energy.messages) == n, timeout_s=30.0)
+    assert ehs.gate.rejected == 0
+    e = [m.data for m in energy.messages]
+    assert all(b >= a for a, b in zip(e, e[1:]))  # cumulative energy never decreases
+    assert e[-1] > 0.0  # the turning sheave did harvest
+
+
+def _header(t_ns: int):
+    from std_msgs.msg import Header
+
+    return Header(stamp=Time(sec=t_ns // 10**9, nanosec=t_ns % 10**9))
