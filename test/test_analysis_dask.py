@@ -1,0 +1,27 @@
+"""Dask: the same blocks submitted to a LocalCluster give exactly the local result."""
+
+import numpy as np
+import pytest
+
+distributed = pytest.importorskip('distributed')
+
+from crane_ehs.analysis.engine import SweepSettings, sweep_points  # noqa: E402
+
+
+@pytest.mark.timeout(120)
+def test_local_cluster_equals_local_threads():
+    le, ww = np.meshgrid(np.linspace(0.005, 0.15, 5), np.linspace(0.5, 3.0, 6), indexing='ij')
+    s = SweepSettings(transient_periods=20, average_periods=20, poincare_cap=20, block_size=7)
+    local = sweep_points(le, ww, settings=s, n_keep=3)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        remote = sweep_points(le, ww, settings=s, scheduler=client, n_keep=3)
+        by_address = sweep_points(le, ww, settings=s, scheduler=cluster.scheduler_address)
+    assert set(remote) == set(local)
+    for key, value in local.items():
+        np.testing.assert_array_equal(remote[key], value, err_msg=key)
+    for key in ('u_rms_v', 'lyapunov_per_s', 'poincare_points'):
+        np.testing.assert_array_equal(by_address[key], local[key], err_msg=key)
+    # Chaotic and periodic points both present: equality is not trivially about fixed points.
+    assert (local['lyapunov_per_s'] > 0).any() and (local['lyapunov_per_s'] < 0).any()
