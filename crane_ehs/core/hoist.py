@@ -558,7 +558,7 @@ class HoistSimulator:
         ``potential_elastic_j`` and its parts ``elastic_<part>_j`` (shafts, girder, bearings,
         hook, ropes, ground, brake), ``delta_kinetic_j``, ``delta_potential_j``,
         ``dissipated_j`` and its causes ``dissipated_<cause>_j`` (shaft_1, shaft_2, shaft_3,
-        girder, rope_1, rope_2, ground, brake), and
+        girder, rope_1, rope_2, ground, brake, sheave), and
 
         ``residual_j = motor_work + rope_stiffness_work - delta_kinetic - delta_potential -
         dissipated``,
@@ -579,6 +579,7 @@ class HoistSimulator:
             'dissipated_rope_2_j': x[hk.I_D_ROPE2],
             'dissipated_ground_j': x[hk.I_D_GROUND],
             'dissipated_brake_j': x[hk.I_D_BRAKE],
+            'dissipated_sheave_j': x[hk.I_D_SHEAVE],
         }
         dissipated = float(sum(causes.values()))
         d_kin = now['kinetic_j'] - self._e0['kinetic_j']

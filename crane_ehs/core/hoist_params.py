@@ -186,6 +186,12 @@ class StructureParams(Params):
     j_sheave_kg_m2: float = param(
         0.3, 'kg m^2', 'doubled bottom-pulley inertia J_4, Table 4', **_POS
     )
+    b_sheave_n_m_s_per_rad: float = param(
+        0.0, 'N m s/rad',
+        'bottom-pulley bearing damping (not in the paper: 0); about 0.5 stops the free spin '
+        'of the unloaded sheave after set-down',
+        low=0.0,
+    )
     c_girder_n_per_m: float = param(4.6e6, 'N/m', 'girder stiffness c_1, Table 4', **_POS)
     b_girder_n_s_per_m: float = param(
         5.0168e3, 'N s/m', 'girder damping b_1, Table 4', low=0.0
