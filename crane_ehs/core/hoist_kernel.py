@@ -158,9 +158,10 @@ def rhs(t, x, p, ctrl, dx, aux):
     Energy integrals: motor work ``M_n w1``; dissipation ``b w^2`` for each shaft, the
     girder and the sheave bearing; in rope j ``(Xi_j - c_lj e_j+) de_j`` (the clipped force
     minus its elastic part, never negative); in the ground ``-(F_ground + c_p q2) v2``; in
-    the brake ``-T_brake w3 - k_b z dz/dt``. The rope stiffness changes with the free length, so the rope strain energy
-    ``c e^2 / 2`` also changes by ``(dc/dt) e^2 / 2`` without any force doing work on it; that
-    rate is integrated as the rope-stiffness work so the ledger closes.
+    the brake ``-T_brake w3 - k_b z dz/dt``. The rope stiffness changes with the free
+    length, so the rope strain energy ``c e^2 / 2`` also changes by ``(dc/dt) e^2 / 2``
+    without any force doing work on it; that rate is integrated as the rope-stiffness work so
+    the ledger closes.
 
     Parameters
     ----------
