@@ -392,7 +392,7 @@ class GraphRun:
 
     def __init__(self, config: ChainConfig, out_dir: str | Path, *, executor: str = 'events',
                  domain_id: int | None = None, record: bool = True, timeout_s: float = 10.0,
-                 progress: Callable[[float], None] | None = None, clock_every_n: int = 10):
+                 progress: Callable[[float], None] | None = None, clock_every_n: int = 1):
         if executor not in ('events', 'single'):
             msg = f"executor = {executor!r}; allowed: 'events', 'single'"
             raise ValueError(msg)
@@ -435,8 +435,6 @@ class GraphRun:
         try:
             hoist = HoistNode(**common, parameter_overrides=[
                 Parameter('real_time_factor', value=0.0),
-                # The chain integrates by stamps; /clock is for tools (and the bag), so 100 Hz
-                # of sim time is plenty and saves a fifth of the messages.
                 Parameter('clock_every_n', value=self.clock_every_n),
                 Parameter('scenario_file', value=str(cfg.scenario_path)),
                 Parameter('duration_s', value=float(cfg.duration_s or 0.0))])
@@ -460,24 +458,40 @@ class GraphRun:
             peak_w = 0.0
             dt = hoist.dt_s
             wall0 = time.perf_counter()
+            t_ns = [0]
+            if recorder is not None:
+                # Log time = the sim time of the sample that caused the message (exact),
+                # rather than /clock as delivered to the recorder's time source (best effort,
+                # depth 1: it lags and drops under load).
+                recorder.log_time_ns = lambda: t_ns[0]
             while not hoist.done:
-                n = hoist.step()
+                # One sample at a time through the whole graph, so every message it causes
+                # is recorded at that sample's sim time.
+                if not hoist.step(1):
+                    break
                 target = hoist.published
+                t_ns[0] = round(hoist.t_s * 1e9)
                 deadline = time.monotonic() + self.timeout_s
 
                 def caught_up() -> bool:
-                    return ehs.gate.seen >= target and \
-                        sensor.samples_seen >= target and \
-                        (recorder is None or recorder.pending == 0)
+                    if ehs.gate.seen < target or sensor.samples_seen < target:
+                        return False
+                    if recorder is None:
+                        return True
+                    c = recorder.counts
+                    return c.get('/crane/joint_states', 0) >= target and \
+                        c.get('/crane/ehs/energy', 0) >= ehs.gate.accepted
 
                 while not caught_up():
                     ex.spin_once(timeout_sec=0.05)
                     if time.monotonic() > deadline:
                         break
                 peak_w = max(peak_w, ehs.harvester.power_w)
-                uptime.add(n * dt, sensor.budget.output_enabled)
-                if self.progress:
-                    self.progress(hoist.sim.t_s)
+                uptime.add(dt, sensor.budget.output_enabled)
+                if self.progress and target % 100 == 0:
+                    self.progress(hoist.t_s)
+            if recorder is not None:
+                self._drain(ex, recorder)
             wall = time.perf_counter() - wall0
             dropped = hoist.published - ehs.gate.seen
             summary = _summary('graph', cfg, wall, hoist.published, ehs.harvester.energy_j,
@@ -492,6 +506,17 @@ class GraphRun:
                 n.destroy_node()
             ctx.try_shutdown()
         return summary
+
+    @staticmethod
+    def _drain(ex, recorder, quiet_s: float = 0.2, timeout_s: float = 5.0) -> None:
+        """Spin until the recorder has seen nothing new for ``quiet_s`` (bounded)."""
+        deadline = time.monotonic() + timeout_s
+        last, since = recorder.writer.message_count, time.monotonic()
+        while time.monotonic() < deadline and time.monotonic() - since < quiet_s:
+            ex.spin_once(timeout_sec=0.02)
+            n = recorder.writer.message_count
+            if n != last:
+                last, since = n, time.monotonic()
 
     def _wait_matched(self, ex, hoist, ehs, sensor, recorder) -> None:
         deadline = time.monotonic() + self.timeout_s

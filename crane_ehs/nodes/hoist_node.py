@@ -77,48 +77,74 @@ class HoistNode(Node):
         self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
         self._wall0: float | None = None
         self._wall_used = 0.0
+        self._t: list[float] = []   # buffered samples not yet published, from index _k
+        self._k = 0
+        self._t_pub = 0.0
         if self.config.real_time_factor > 0:
             self.create_timer(min(0.01, self.config.block_size * self.dt_s), self._on_timer)
+
+    @property
+    def t_s(self) -> float:
+        """Sim time of the last published sample [s] (0 before the first)."""
+        return self._t_pub
 
     @property
     def done(self) -> bool:
         """True once ``duration_s`` has been published, or (duration 0) the scenario ended."""
         if math.isinf(self.end_s):
-            return self.sim.phase_index == len(self.sim.phase_sequence) - 1
-        return self.sim.t_s >= self.end_s - 0.5 * self.dt_s
+            return self._k >= len(self._t) and \
+                self.sim.phase_index == len(self.sim.phase_sequence) - 1
+        return self._t_pub >= self.end_s - 0.5 * self.dt_s
 
-    def step(self, n_samples: int | None = None) -> int:
-        """Integrate and publish up to ``n_samples`` (default ``block_size``); return count."""
-        n = self.config.block_size if n_samples is None else n_samples
-        if self.done:
-            return 0
+    def _refill(self) -> bool:
+        n = self.config.block_size
         if not math.isinf(self.end_s):
             n = min(n, int(round((self.end_s - self.sim.t_s) / self.dt_s)))
         if n <= 0:
-            return 0
+            return False
         w0 = time.perf_counter()
         s = self.sim.advance(n, self.dt_s)
+        self._wall_used += time.perf_counter() - w0
+        self._t = s.t_s.tolist()
+        self._pos, self._vel, self._eff = s.joint_position, s.joint_velocity, s.joint_effort
+        self._k = 0
+        return True
+
+    def step(self, n_samples: int | None = None) -> int:
+        """
+        Publish up to ``n_samples`` (default ``block_size``) further samples; return the count.
+
+        The model is integrated ``block_size`` samples at a time (one compiled call) and the
+        samples are published from that buffer, so a driver may publish one at a time.
+        """
+        n = self.config.block_size if n_samples is None else n_samples
         every = self.config.clock_every_n
-        pos, vel, eff = s.joint_position, s.joint_velocity, s.joint_effort
-        for i in range(n):
-            t = float(s.t_s[i])
+        sent = 0
+        while sent < n and not self.done:
+            if self._k >= len(self._t) and not self._refill():
+                break
+            i = self._k
+            t = self._t[i]
             if self.published % every == 0:
                 self._pub_clock.publish(conversions.clock(t))
+            self._pub_js.publish(conversions.joint_state(
+                t, self._names, self._pos[i], self._vel[i], self._eff[i]))
             self.published += 1
-            self._pub_js.publish(
-                conversions.joint_state(t, self._names, pos[i], vel[i], eff[i]))
-        self._wall_used += time.perf_counter() - w0
-        self._diag.tick(float(s.t_s[-1]))
-        return n
+            self._k += 1
+            self._t_pub = t
+            sent += 1
+        if sent:
+            self._diag.tick(self._t_pub)
+        return sent
 
     def _on_timer(self) -> None:
         now = time.monotonic()
         if self._wall0 is None:
             self._wall0 = now
         target_s = (now - self._wall0) * self.config.real_time_factor
-        while not self.done and self.sim.t_s + self.dt_s <= target_s + 1e-12:
-            want = int(math.floor((target_s - self.sim.t_s) / self.dt_s + 1e-9))
-            self.step(max(1, min(want, self.config.block_size)))
+        want = int(math.floor((target_s - self._t_pub) / self.dt_s + 1e-9))
+        if want > 0:
+            self.step(want)
 
     def _status(self) -> dict:
         ledger = self.sim.energy_ledger()
@@ -131,7 +157,7 @@ class HoistNode(Node):
             'level': 0 if finite else 2,
             'message': 'running' if not self.done else 'scenario complete',
             'values': {
-                'sim_time_s': self.sim.t_s,
+                'sim_time_s': self._t_pub,
                 'phase': self.sim.phase,
                 'samples_published': self.published,
                 'model_real_time_factor': rtf,

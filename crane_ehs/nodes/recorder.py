@@ -200,7 +200,15 @@ class RecorderNode(Node):
     # -- data -----------------------------------------------------------------------------
     def _on_message(self, topic: str, data: bytes) -> None:
         if not self.writer.closed:
-            self.writer.write(topic, data, self.get_clock().now().nanoseconds)
+            self.writer.write(topic, data, self.log_time_ns())
+
+    def log_time_ns(self) -> int:
+        """
+        Log time [ns] of a message received now: the node's clock (``/clock`` with
+        ``use_sim_time``). A driver that owns sim time in the same process (``crane-ehs
+        simulate``) replaces this with its own exact sim time.
+        """
+        return self.get_clock().now().nanoseconds
 
     def record_local(self, topic: str, msg_type: str, msg: Any,
                      log_time_ns: int | None = None) -> None:
