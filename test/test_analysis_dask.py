@@ -5,7 +5,7 @@ import pytest
 
 distributed = pytest.importorskip('distributed')
 
-from crane_ehs.analysis.engine import SweepSettings, sweep_points  # noqa: E402
+from crane_ehs.analysis.engine import SweepSettings, sweep_points
 
 
 @pytest.mark.timeout(120)
