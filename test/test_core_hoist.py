@@ -215,3 +215,14 @@ def test_joint_arrays_match_named_series(paper_run):
     cols = s.to_columns()
     assert next(iter(cols)) == 't_s'
     assert all(len(v) == len(s) for v in cols.values())
+
+
+def test_rated_load_reproduces_the_published_speeds():
+    # MODEL_NOTES item 11: the paper's 0.208 m/s (Table 1) and omega_w = 1.47 1/s belong to
+    # the rated 5 t load at the rated motor speed 98.96 rad/s (Table 2).
+    s = simulate(PAPER.replace(**{'structure.m_load_kg': 5000.0}), duration_s=10.0)
+    late = s.t_s > 8.0
+    assert s.load_velocity_m_per_s[late].mean() == pytest.approx(0.208, abs=0.002)
+    assert s.sheave_velocity_rad_per_s[late].mean() == pytest.approx(1.47, abs=0.01)
+    assert s.motor_speed_rad_per_s[late].mean() == pytest.approx(98.96, rel=2e-3)
+    assert s.motor_torque_n_m[late].mean() == pytest.approx(101.05, rel=0.02)
