@@ -274,6 +274,46 @@ def test_esr_sag_below_uv_misses_although_enabled():
     assert tr.measurements_done[-1] == 0 and tr.measurements_missed[-1] == 10
 
 
+def test_burst_sagging_below_uv_mid_cycle_is_aborted():
+    # 100 uF at 3.0 V behind 150 ohm: at the start the transmit burst would leave the terminal
+    # at 2.31 V (>= V_BAT_UV = 2.2 V), but the 85 uJ measurement first pulls the capacitor to
+    # ~2.70 V, where the same burst sags the terminal to ~1.83 V: protection cuts the cycle.
+    base = {'storage.supercap.capacitance_f': 1e-4, 'storage.supercap.initial_voltage_v': 3.0,
+            'pmic.v_ok_high_v': 2.95, 'pmic.v_ok_low_v': 2.3, 'pmic.quiescent_current_a': 0.0,
+            'storage.supercap.leakage_model': 'current',
+            'storage.supercap.leakage_current_a': 0.0, 'load.sleep_current_a': 0.0,
+            'load.measure_current_a': 2e-3, 'load.measure_duration_s': 0.02,
+            'load.sample_period_s': 10.0}
+    p = SensorNodeParams().replace(**{**base, 'storage.supercap.esr_ohm': 150.0})
+    b = SensorNodeBudget(p)
+    for _ in range(10_100):
+        b.step(1e-3, 0.0)
+    v1 = b.storage_voltage_v
+    assert b.measurements_done == 0 and b.measurements_missed == 1
+    assert b.output_enabled and b.load_state == 'sleep'
+    # Only the measurement was delivered; the storage paid it, the buck loss and I^2 R.
+    led = b.ledger()
+    assert led['delivered_j'] == pytest.approx(p.pmic.v_out_v * 2e-3 * 0.02, rel=1e-9)
+    drawn = led['delivered_j'] / p.pmic.buck_efficiency_frac + led['esr_loss_j']
+    assert energy(1e-4, 3.0) - energy(1e-4, v1) == pytest.approx(drawn, rel=1e-9)
+    assert 2.6 < v1 < 2.75
+    # Same node without the series resistance completes the cycle.
+    q = SensorNodeParams().replace(**{**base, 'storage.supercap.esr_ohm': 0.0})
+    b = SensorNodeBudget(q)
+    for _ in range(10_100):
+        b.step(1e-3, 0.0)
+    assert b.measurements_done == 1 and b.measurements_missed == 0
+
+
+def test_batch_run_starts_at_first_sample_time():
+    p = SensorNodeParams().replace(**{'load.sample_period_s': 10.0})
+    t = 1000.0 + np.arange(0.0, 36.0, 0.5)
+    tr = run_budget(t, np.full(t.size, 40e-6), p)
+    first = t[np.argmax(tr.measurements_done > 0)]
+    assert 1010.0 < first <= 1010.5
+    assert tr.charging[1:].all() and not tr.charging[0]
+
+
 def test_adaptive_period_law():
     # Huge capacitor: V stays at 3.3 V, x = 0.5, T = sqrt(T_min T_max).
     p = SensorNodeParams().replace(**{'storage.supercap.capacitance_f': 1.0e3,
