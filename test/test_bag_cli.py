@@ -10,10 +10,10 @@ import pytest
 
 pytest.importorskip('rclpy')
 sys.path.insert(0, str(Path(__file__).parent))
-import test_bag_samples as S  # noqa: E402
+import test_bag_samples as S
 
-from crane_ehs.bag import BagWriter  # noqa: E402
-from crane_ehs.cli import main  # noqa: E402
+from crane_ehs.bag import BagWriter
+from crane_ehs.cli import main
 
 
 @pytest.fixture(scope='module')

@@ -138,13 +138,12 @@ def test_sigkill_loses_at_most_the_open_chunk(tmp_path):
     assert info['starting_time']['nanoseconds_since_epoch'] == 0
 
     # Other tools refuse the unfinished file; the recovered copy opens everywhere.
-    from rosbags.rosbag2 import Reader
+    from rosbags.rosbag2 import Reader, ReaderError
 
     from crane_ehs.bag import recover
 
-    with pytest.raises(Exception):  # noqa: B017, PT011 - rosbags' own error type
-        with Reader(path) as rr:
-            list(rr.messages())
+    with pytest.raises(ReaderError), Reader(path) as rr:
+        list(rr.messages())
     assert recover(path, tmp_path / 'fixed') == len(values)
     with Reader(tmp_path / 'fixed') as rr:
         assert rr.message_count == len(values)
@@ -191,7 +190,7 @@ def test_file_cut_inside_a_chunk_reads_the_chunks_before_it(finished, tmp_path):
 
 
 def test_file_cut_inside_the_first_chunk_has_no_messages_but_opens(finished, tmp_path):
-    start, length = _chunk_spans(finished)[0]
+    start, _length = _chunk_spans(finished)[0]
     cut = tmp_path / 'cut0.mcap'
     cut.write_bytes(finished.read_bytes()[:start + 20])
     with pytest.warns(BagWarning, match='unfinished'):

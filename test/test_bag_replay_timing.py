@@ -12,7 +12,7 @@ LOG_S = [0.0, 0.1, 0.25, 0.25, 1.0]
 
 
 def _items(times_s=LOG_S, t0_ns=7 * 10**9):
-    return [(f'/t{i % 2}', t0_ns + int(round(t * 1e9)), i) for i, t in enumerate(times_s)]
+    return [(f'/t{i % 2}', t0_ns + round(t * 1e9), i) for i, t in enumerate(times_s)]
 
 
 class FakeClock:

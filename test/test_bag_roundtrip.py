@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 pytest.importorskip('rclpy')
 from rclpy.serialization import serialize_message
@@ -291,11 +293,11 @@ def test_other_compressions_roundtrip(tmp_path, compression):
 def test_backwards_log_time_is_clamped_or_rejected_and_counted(tmp_path):
     data = serialize_message(S.make('/crane/ehs/power', 0, 0))
     for mode, expect in (('clamp', [10, 20, 20, 30]), ('reject', [10, 20, 30])):
-        with pytest.warns(RuntimeWarning) if mode == 'clamp' else _nullctx():
-            with BagWriter(tmp_path / mode, time_order=mode) as w:
-                w.add_topic('/x', 'std_msgs/msg/Float64')
-                for t in (10, 20, 15, 30):
-                    w.write('/x', data, t)
+        warns = pytest.warns(RuntimeWarning) if mode == 'clamp' else _nullctx()
+        with warns, BagWriter(tmp_path / mode, time_order=mode) as w:
+            w.add_topic('/x', 'std_msgs/msg/Float64')
+            for t in (10, 20, 15, 30):
+                w.write('/x', data, t)
         assert [ns for _, ns, _ in BagReader(tmp_path / mode).messages(raw=True)] == expect
         assert (w.clamped_count, w.rejected_count) == ((1, 0) if mode == 'clamp' else (0, 1))
 
@@ -353,3 +355,26 @@ def test_empty_bag_is_valid(tmp_path):
     assert r.topics['/x'].message_count == 0
     with Reader(tmp_path / 'e') as rr:
         assert rr.message_count == 0
+
+
+_text = st.text(st.characters(blacklist_categories=('Cs',), blacklist_characters='\x00'),
+                max_size=30)
+
+
+@settings(max_examples=30, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(custom=st.dictionaries(_text.filter(bool), _text, max_size=6))
+def test_any_custom_data_survives_metadata_yaml_and_the_mcap_record(tmp_path, custom):
+    import tempfile
+
+    path = Path(tempfile.mkdtemp(dir=tmp_path)) / 'bag'  # one per example
+    with BagWriter(path, custom_data=custom) as w:
+        w.add_topic('/x', 'std_msgs/msg/Float64')
+        w.write('/x', b'\x00\x01\x00\x00' + bytes(8), 1)
+    info = yaml.safe_load((path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    stored = {str(k): v for k, v in info['custom_data'].items()}
+    assert {k: v for k, v in stored.items() if k != 'crane_ehs.version'} == \
+        {k: v for k, v in custom.items() if k != 'crane_ehs.version'}
+    assert BagReader(path).custom_data == stored
+    (path / 'metadata.yaml').unlink()  # now only the MCAP rosbag2 record holds it
+    assert BagReader(path).custom_data == stored

@@ -5,21 +5,22 @@ and an in-process graph where every replayed message and the matching /clock arr
 
 from __future__ import annotations
 
+import itertools
 import uuid
 
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
-from builtin_interfaces.msg import Time  # noqa: E402
-from rclpy.qos import QoSProfile  # noqa: E402
-from rosgraph_msgs.msg import Clock  # noqa: E402
-from sensor_msgs.msg import JointState  # noqa: E402
-from std_msgs.msg import Float64  # noqa: E402
+from builtin_interfaces.msg import Time
+from rclpy.qos import QoSProfile
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
 
-from crane_ehs.bag import BagWriter  # noqa: E402
-from crane_ehs.nodes._params import ConfigError  # noqa: E402
-from crane_ehs.nodes.replay import ReplayNode  # noqa: E402
-from crane_ehs.testing import Graph, make_node  # noqa: E402
+from crane_ehs.bag import BagWriter
+from crane_ehs.nodes._params import ConfigError
+from crane_ehs.nodes.replay import ReplayNode
+from crane_ehs.testing import Graph, make_node
 
 T0 = 5 * 10**9
 DT = 20_000_000  # 20 ms between samples
@@ -187,7 +188,7 @@ def test_replayed_sheave_stream_drives_the_harvester_node(graph, tmp_path):
     assert graph.spin_until(lambda: len(energy.messages) == n, timeout_s=30.0)
     assert ehs.gate.rejected == 0
     e = [m.data for m in energy.messages]
-    assert all(b >= a for a, b in zip(e, e[1:]))  # cumulative energy never decreases
+    assert all(b >= a for a, b in itertools.pairwise(e))  # cumulative energy never decreases
     assert e[-1] > 0.0  # the turning sheave did harvest
 
 

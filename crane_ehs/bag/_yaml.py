@@ -13,18 +13,62 @@ int, bool and None.
 
 from __future__ import annotations
 
-import json
+import functools
 import re
 from typing import Any
 
+import yaml
+
 __all__ = ['dump']
 
-_PLAIN = re.compile(r'^[A-Za-z0-9_/.][A-Za-z0-9_/.:+\-]*( [A-Za-z0-9_/.:+\-()]+)*$')
+# Words of safe characters separated by single spaces; ':' only inside a word (': ' and a
+# trailing ':' start a mapping in YAML); the first character must not be an indicator.
+_CH = r'[A-Za-z0-9_/.+()\-]'
+_WORD = rf'{_CH}+(?::{_CH}+)*'
+_PLAIN = re.compile(rf'^(?=[A-Za-z0-9_/.]){_WORD}( {_WORD})*$')
 _RESERVED = re.compile(
     r'^(~|null|Null|NULL|true|True|TRUE|false|False|FALSE|yes|Yes|YES|no|No|NO|on|On|ON|off|Off|'
     r'OFF|y|Y|n|N|[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?|0x[0-9a-fA-F]+|0o[0-7]+|'
     r'[-+]?\.(inf|Inf|INF)|\.(nan|NaN|NAN))$'
 )
+
+
+_SHORT = {'"': '\\"', '\\': '\\\\', '\n': '\\n', '\t': '\\t', '\r': '\\r'}
+
+
+def _printable(c: int) -> bool:
+    # YAML's printable set, minus the characters it treats as line breaks or a BOM.
+    return (0x20 <= c <= 0x7E or 0xA0 <= c <= 0xD7FF or 0xE000 <= c <= 0xFFFD
+            or 0x10000 <= c <= 0x10FFFF) and c not in (0x2028, 0x2029, 0xFEFF)
+
+
+def _double_quoted(value: str) -> str:
+    out = []
+    for ch in value:
+        c = ord(ch)
+        if ch in _SHORT:
+            out.append(_SHORT[ch])
+        elif _printable(c):
+            out.append(ch)
+        elif c < 0x100:
+            out.append(f'\\x{c:02x}')
+        elif c < 0x10000:
+            out.append(f'\\u{c:04x}')
+        else:
+            out.append(f'\\U{c:08x}')
+    return '"' + ''.join(out) + '"'
+
+
+@functools.lru_cache(maxsize=4096)
+def _plain_ok(value: str) -> bool:
+    # A YAML 1.1 reader (PyYAML) resolves more plain scalars to non-strings than yaml-cpp does
+    # (dates, 1_000, 1:20, ...): a value goes unquoted only if it reads back as itself.
+    if not _PLAIN.match(value) or _RESERVED.match(value):
+        return False
+    try:
+        return yaml.safe_load(value) == value
+    except yaml.YAMLError:
+        return False
 
 
 def _scalar(value: Any) -> str:
@@ -37,10 +81,9 @@ def _scalar(value: Any) -> str:
     if isinstance(value, float):
         return repr(value)
     if isinstance(value, str):
-        if value and _PLAIN.match(value) and not _RESERVED.match(value):
+        if value and _plain_ok(value):
             return value
-        # JSON string escapes are a subset of YAML double-quoted escapes.
-        return json.dumps(value, ensure_ascii=False)
+        return _double_quoted(value)
     msg = f'cannot emit {type(value).__name__} {value!r} as YAML'
     raise TypeError(msg)
 

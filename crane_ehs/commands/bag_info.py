@@ -38,7 +38,7 @@ def _size(n: float) -> str:
 def _stamp(ns: int | None) -> str:
     if ns is None:
         return '-'
-    when = datetime.datetime.fromtimestamp(ns / 1e9, tz=datetime.timezone.utc)
+    when = datetime.datetime.fromtimestamp(ns / 1e9, tz=datetime.UTC)
     return f'{when:%b %d %Y %H:%M:%S}.{ns % 10**9:09d} ({ns // 10**9}.{ns % 10**9:09d})'
 
 
