@@ -89,6 +89,8 @@
         m_bottom_block_kg: 30.0
         # doubled bottom-pulley inertia J_4, Table 4 [kg m^2]; allowed (0, inf)
         j_sheave_kg_m2: 0.3
+        # bottom-pulley bearing damping (not in the paper: 0); about 0.5 stops the free spin of the unloaded sheave after set-down [N m s/rad]; allowed [0, inf)
+        b_sheave_n_m_s_per_rad: 0.0
         # girder stiffness c_1, Table 4 [N/m]; allowed (0, inf)
         c_girder_n_per_m: 4600000.0
         # girder damping b_1, Table 4 [N s/m]; allowed [0, inf)
