@@ -176,6 +176,29 @@ def test_cold_start_path_charges_at_its_own_efficiency():
     assert b.charging
 
 
+def test_cold_start_from_empty_hands_over_to_main_charger_at_chgen():
+    c, pin, eta_cs = 1e-3, 50e-6, 0.05
+    p = ideal(**{'storage.supercap.capacitance_f': c, 'storage.supercap.initial_voltage_v': 0.0,
+                 'pmic.cold_start_efficiency_frac': eta_cs})
+    v_ch = p.pmic.v_stor_chgen_v
+    t = np.arange(0.0, 780.0, 1.0)  # V_BAT_OV would be reached at ~792 s
+    tr = run_budget(t, np.full(t.size, pin), p, input_voltage_v=np.full(t.size, 0.8))
+    e = energy(c, tr.storage_voltage_v)
+    t_cross = energy(c, v_ch) / (eta_cs * pin)  # 648 s
+    k = int(np.argmax(tr.storage_voltage_v >= v_ch))
+    assert t[k] - 1.0 <= t_cross <= t[k] + 1e-9
+    np.testing.assert_allclose(np.diff(e[: k - 1]), eta_cs * pin, rtol=1e-9)
+    np.testing.assert_allclose(np.diff(e[k + 1:]), 1.0 * pin, rtol=1e-9)
+    # The running main charger still needs its minimum input voltage when one is given.
+    q = ideal(**{'storage.supercap.initial_voltage_v': 2.5})
+    b = SensorNodeBudget(q)
+    e0 = b.stored_energy_j
+    b.step(10.0, pin, 0.5 * q.pmic.main_v_in_min_v)
+    assert b.stored_energy_j == e0
+    b.step(10.0, pin, 2.0 * q.pmic.main_v_in_min_v)
+    assert b.stored_energy_j - e0 == pytest.approx(pin * 10.0, rel=1e-12)
+
+
 def test_main_charger_efficiency_is_bilinear_in_log_power_and_voltage():
     pm = SensorNodeParams().pmic
     lp = np.log10(pm.eff_power_w)
