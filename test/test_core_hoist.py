@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st_
 from scipy.integrate import solve_ivp
 
 from crane_ehs.core import hoist_kernel as hk
@@ -226,3 +228,34 @@ def test_rated_load_reproduces_the_published_speeds():
     assert s.sheave_velocity_rad_per_s[late].mean() == pytest.approx(1.47, abs=0.01)
     assert s.motor_speed_rad_per_s[late].mean() == pytest.approx(98.96, rel=2e-3)
     assert s.motor_torque_n_m[late].mean() == pytest.approx(101.05, rel=0.02)
+
+
+def test_ground_only_pushes(paper_run):
+    _, s = paper_run
+    st = PAPER.structure
+    q2, v2, f = s.load_position_m, s.load_velocity_m_per_s, s.ground_force_n
+    assert np.all(f >= 0.0)
+    assert np.all(f[q2 >= 0.0] == 0.0)
+    kelvin = -st.c_ground_n_per_m * q2 - st.b_ground_n_s_per_m * v2
+    contact = q2 < 0.0
+    np.testing.assert_allclose(f[contact], np.maximum(kelvin[contact], 0.0), rtol=1e-12,
+                               atol=1e-9)
+    # The clipping is exercised: at lift-off the damper would have pulled the load down.
+    assert np.any(contact & (kelvin < 0.0))
+
+
+@settings(max_examples=12, deadline=None)
+@given(load_kg=st_.floats(300.0, 5000.0), reading=st_.sampled_from(['A', 'B']),
+       law=st_.sampled_from(['paper', 'geometric']))
+def test_no_energy_is_created_and_ropes_never_push(load_kg, reading, law):
+    params = PAPER.replace(**{'structure.m_load_kg': load_kg, 'ropes.damping_reading': reading,
+                              'ropes.length_law': law})
+    sim = HoistSimulator(params)
+    s = sim.advance(1500, 1e-3)
+    assert np.all(np.isfinite(s.joint_position))
+    assert s.rope_force_1_n.min() >= 0.0 and s.rope_force_2_n.min() >= 0.0
+    led = sim.energy_ledger()
+    for key, value in led.items():
+        if key.startswith('dissipated_'):
+            assert value >= -1e-9, key
+    assert abs(led['residual_j']) < 1e-6 * led['motor_work_j']
