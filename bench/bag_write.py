@@ -3,7 +3,8 @@ Benchmark: sustained write rate of :class:`crane_ehs.bag.BagWriter` on one core.
 
 Writes pre-serialized Float64 and JointState messages (the bulk of a crane_ehs recording)
 through ``BagWriter.write`` into a compressed bag, with sim-time log stamps 1 ms apart, and
-prints messages/s and MB/s of message payload, for zstd and lz4. The target is >= 50 000 small
+prints messages/s and MB/s of message payload, for zstd and lz4, and the raw read-back
+rate. The target is >= 50 000 small
 messages/s so that recording never limits the graph.
 
 Run: ``python bench/bag_write.py [--messages N]``.
@@ -54,6 +55,16 @@ def run(n: int, compression: str, root: Path) -> tuple[float, float, int]:
     return n / dt, nbytes / dt / 1e6, w.file_path.stat().st_size
 
 
+def read_rate(bag_dir: Path) -> float:
+    """Messages/s reading the bag back as raw bytes with BagReader."""
+    from crane_ehs.bag import BagReader
+
+    t0 = time.perf_counter()
+    with BagReader(bag_dir) as r:
+        n = sum(1 for _ in r.messages(raw=True))
+    return n / (time.perf_counter() - t0)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--messages', type=int, default=300_000)
@@ -65,8 +76,10 @@ def main() -> None:
         for comp in ('zstd', 'lz4'):
             rate, mbps, size = run(args.messages, comp, Path(tmp))
             verdict = 'OK' if rate >= 50_000 else 'BELOW TARGET'
-            print(f'  {comp:5s}: {rate:10.0f} messages/s  {mbps:6.2f} MB/s payload  '
-                  f'file {size / 1e6:6.2f} MB  (target 50000 messages/s: {verdict})')
+            back = read_rate(Path(tmp) / f'bench_{comp}')
+            print(f'  {comp:5s}: write {rate:8.0f} messages/s  {mbps:6.2f} MB/s payload  '
+                  f'file {size / 1e6:6.2f} MB  (target 50000 messages/s: {verdict}); '
+                  f'read back raw {back:8.0f} messages/s')
 
 
 if __name__ == '__main__':
