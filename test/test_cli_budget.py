@@ -45,7 +45,8 @@ def test_example_trace_writes_csv_png_and_summary(tmp_path, capsys):
 
 def test_overrides_reach_the_model(tmp_path, capsys):
     rc = main(['budget', '--trace', EXAMPLE, '--out', str(tmp_path), '--no-plot',
-               '--set', 'load.sample_period_s=30.0'])
+               '--set', 'load.sample_period_s=30.0', '--set', 'storage.supercap.esr_ohm=1e1',
+               '--set', 'storage.supercap.leakage_model=current'])
     assert rc == 0
     summary = json.loads((tmp_path / 'summary.json').read_text())
     # 3 h at a 30 s period: 359 or 360 scheduled samples (the last may still be running).

@@ -20,6 +20,7 @@ Example:
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 from pathlib import Path
 from typing import Any
@@ -75,7 +76,12 @@ def _params(args: argparse.Namespace):
         if not sep or not name.strip():
             msg = f'--set {item!r}: expected NAME=VALUE'
             raise ValueError(msg)
-        changes[name.strip()] = yaml.safe_load(text)
+        value = yaml.safe_load(text)
+        if isinstance(value, str):
+            # YAML 1.1 reads '1e-3' as a string; a number is what was meant.
+            with contextlib.suppress(ValueError):
+                value = float(value)
+        changes[name.strip()] = value
     if changes:
         params = params.replace(**changes)
     return params
