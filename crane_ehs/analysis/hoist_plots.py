@@ -1,7 +1,7 @@
 """
 Figures of the hoist model: the ten panels of the paper's Figure 8 and an operating-cycle view.
 
-Uses matplotlib's Agg backend (files only, no display).
+Uses matplotlib's Agg canvas directly (files only, no display, no pyplot state).
 """
 
 from __future__ import annotations
@@ -31,13 +31,14 @@ FIGURE8_PANELS = (
 )
 
 
-def _pyplot():
-    import matplotlib
+def _figure(**kwargs):
+    """A bare Agg figure: no pyplot (its import costs about a second and a display check)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
-    return plt
+    fig = Figure(**kwargs)
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def _robust_limits(y: np.ndarray) -> tuple[float, float] | None:
@@ -59,9 +60,9 @@ def plot_figure8(samples: HoistSamples, path: str | Path, *, title: str | None =
     Panels whose extreme values are a few impact spikes (the ropes snapping taut, the load
     meeting the ground) are scaled to the 0.1-99.9 percentile range and say so.
     """
-    plt = _pyplot()
     path = Path(path)
-    fig, axes = plt.subplots(5, 2, figsize=(11, 13), sharex=True)
+    fig = _figure(figsize=(11, 13))
+    axes = fig.subplots(5, 2, sharex=True)
     t = samples.t_s
     for ax, (letter, name, attr, scale, unit) in zip(axes.ravel(), FIGURE8_PANELS):
         y = np.asarray(getattr(samples, attr)) * scale
@@ -82,15 +83,14 @@ def plot_figure8(samples: HoistSamples, path: str | Path, *, title: str | None =
     fig.subplots_adjust(left=0.08, right=0.98, bottom=0.05, top=0.94, hspace=0.35,
                         wspace=0.22)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
 def plot_cycle(samples: HoistSamples, phase_names: tuple[str, ...], path: str | Path) -> Path:
     """Operating-cycle overview: load height, speeds, motor torque, rope forces, brake."""
-    plt = _pyplot()
     path = Path(path)
-    fig, axes = plt.subplots(5, 1, figsize=(11, 12), sharex=True)
+    fig = _figure(figsize=(11, 12))
+    axes = fig.subplots(5, 1, sharex=True)
     t = samples.t_s
     axes[0].plot(t, samples.load_position_m, lw=0.9)
     axes[0].set_ylabel('load height $q_2$ [m]')
@@ -129,5 +129,4 @@ def plot_cycle(samples: HoistSamples, phase_names: tuple[str, ...], path: str | 
     fig.suptitle('Hoist operating cycle')
     fig.subplots_adjust(left=0.08, right=0.98, bottom=0.05, top=0.94, hspace=0.12)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
