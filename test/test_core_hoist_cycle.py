@@ -153,3 +153,33 @@ def test_height_timeout_ends_the_phase():
     assert sim.events[0][0] == pytest.approx(0.5)
     assert sim.phase == 'idle'
     assert set(np.unique(s.phase_index)) == {0, 1, 2}
+
+
+def test_brake_engagement_agrees_with_radau():
+    # Lift 0.6 s (the load is off the ground), then switch the motor off and apply the brake
+    # at full speed: sliding at capacity, then sticking. scipy's Radau at rtol 1e-8 integrates
+    # the same two phases from the same switching instant.
+    from scipy.integrate import solve_ivp
+
+    from crane_ehs.core import hoist_kernel as hk
+    from crane_ehs.core.hoist import make_rhs
+
+    sc = Scenario(phases=(Phase(name='lift', motor='up', duration_s=0.6),
+                          Phase(name='hold', motor='off', duration_s=0.6)))
+    s = HoistSimulator(PAPER, sc).advance(1200, 1e-3)
+    lift, x0 = make_rhs(PAPER, motor='up')
+    hold, _ = make_rhs(PAPER, motor='off', brake=True)
+    kw = {'method': 'Radau', 'rtol': 1e-8, 'atol': 1e-10}
+    t1 = np.arange(1, 601) * 1e-3
+    a = solve_ivp(lift, (0.0, 0.6), x0, t_eval=t1, **kw)
+    b = solve_ivp(hold, (0.6, 1.2), a.y[:, -1], t_eval=t1 + 0.6, **kw)
+    ref = np.hstack([a.y, b.y]).T
+    theirs = np.column_stack([ref[:, hk.I_POS:hk.I_POS + 9], ref[:, hk.I_VEL:hk.I_VEL + 9]])
+    mine = np.column_stack([s.joint_position, s.joint_velocity])
+    rms_err = np.sqrt(np.mean((mine - theirs) ** 2, axis=0))
+    rms_val = np.sqrt(np.mean(theirs ** 2, axis=0))
+    assert np.all(rms_err <= 1e-4 * rms_val), rms_err / rms_val
+    # The brake did slide at its capacity, then held.
+    cap = PAPER.brake.capacity_n_m
+    assert np.min(s.brake_torque_n_m) == pytest.approx(-cap)
+    assert abs(s.drum_speed_rad_per_s[-1]) < 0.05
