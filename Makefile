@@ -16,7 +16,7 @@ $(VENV)/.installed: setup.py setup.cfg package.xml
 	touch $@
 
 run: setup
-	$(VENV)/bin/crane-ehs simulate --out $(OUT)
+	$(VENV)/bin/crane-ehs simulate --out $(OUT) --overwrite
 
 test: setup
 	@bash scripts/run-tests $(PY)

@@ -86,11 +86,15 @@ def bare_chain(n: int, executor: str) -> float:
         if time.monotonic() > deadline:
             raise RuntimeError('bare chain did not connect')
     z = np.zeros(len(JOINT_NAMES))
+    js = conversions.joint_state(0.0, JOINT_NAMES, z, z, z)  # prebuilt: only stamps change
+    clk = Clock()
     t0 = time.perf_counter()
     for k in range(1, n + 1):
-        t = k * 1e-3
-        pc.publish(conversions.clock(t))
-        pj.publish(conversions.joint_state(t, JOINT_NAMES, z, z, z))
+        stamp = conversions.time_from_ns(k * 1_000_000)
+        clk.clock = stamp
+        js.header.stamp = stamp
+        pc.publish(clk)
+        pj.publish(js)
         want = 5 * k
         while cnt['ehs'] < k or cnt['sensor_js'] < k or cnt['sensor_e'] < k or \
                 cnt['rec'] < want:

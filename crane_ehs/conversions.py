@@ -39,7 +39,7 @@ from std_msgs.msg import Float64
 
 __all__ = [
     'battery_from_budget', 'battery_from_storage', 'battery_state', 'clock', 'diagnostic_array', 'float64', 'hook_imu', 'joint_state',
-    'stamp_to_s', 'time_from_s', 'time_from_ns', 'joint_sample',
+    'JointStateBuilder', 'stamp_to_s', 'time_from_s', 'time_from_ns', 'joint_sample',
 ]
 
 _NS = 1_000_000_000
@@ -78,6 +78,33 @@ def joint_state(t_s: float, names: Sequence[str], position: Sequence[float],
     msg.velocity = [float(v) for v in velocity]
     msg.effort = [float(v) for v in effort]
     return msg
+
+
+class JointStateBuilder:
+    """
+    Fills one reused ``sensor_msgs/JointState`` per sample for a fixed set of joints.
+
+    Building a fresh message and converting numpy rows costs ≈ 25 µs; refilling one costs
+    ≈ 3 µs. Safe for publishing because ``publish`` serialises the message before returning;
+    do not keep references to the returned message.
+    """
+
+    def __init__(self, names: Sequence[str], frame_id: str = ''):
+        self.msg = JointState()
+        self.msg.name = list(names)
+        self.msg.header.frame_id = frame_id
+        self._stamp = self.msg.header.stamp
+
+    def build(self, t_s: float, position: Any, velocity: Any, effort: Any) -> JointState:
+        """The message for sim time ``t_s`` [s] with the given rows (numpy arrays or lists)."""
+        sec, nsec = divmod(round(t_s * _NS), _NS)
+        self._stamp.sec = sec
+        self._stamp.nanosec = nsec
+        m = self.msg
+        m.position = position.tolist() if hasattr(position, 'tolist') else list(position)
+        m.velocity = velocity.tolist() if hasattr(velocity, 'tolist') else list(velocity)
+        m.effort = effort.tolist() if hasattr(effort, 'tolist') else list(effort)
+        return m
 
 
 def joint_sample(msg: JointState, joint: str) -> tuple[float, float | None, float | None]:

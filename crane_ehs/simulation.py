@@ -478,9 +478,9 @@ class GraphRun:
                         return False
                     if recorder is None:
                         return True
-                    c = recorder.counts
-                    return c.get('/crane/joint_states', 0) >= target and \
-                        c.get('/crane/ehs/energy', 0) >= ehs.gate.accepted
+                    w = recorder.writer
+                    return w.count('/crane/joint_states') >= target and \
+                        w.count('/crane/ehs/energy') >= ehs.gate.accepted
 
                 while not caught_up():
                     ex.spin_once(timeout_sec=0.05)

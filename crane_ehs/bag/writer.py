@@ -34,6 +34,11 @@ process is killed, at most the open chunk is lost; :class:`~crane_ehs.bag.BagRea
 unfinished file's complete chunks and warns. ``close()`` finalizes the summary and footer; it
 is also registered with :mod:`atexit`, and the recorder node calls it on SIGINT/SIGTERM.
 
+An exception raised inside :meth:`BagWriter.write` (a ``KeyboardInterrupt`` from a signal
+landing mid-write) can leave the open chunk torn; ``close()`` then leaves the file unfinished, as
+a crash would, instead of finishing it with damaged data. Signal handlers should rather set a
+flag and stop between writes -- which is what rclpy's handlers do for the recorder node.
+
 Log time must be non-decreasing within the file (readers and ``ros2 bag play`` assume log-time
 order). With ``time_order='clamp'`` (default) a message stamped earlier than its predecessor is
 written at the predecessor's log time and counted in :attr:`BagWriter.clamped_count`; with
@@ -221,6 +226,7 @@ class BagWriter:
         self.rejected_count = 0
         self.chunks_flushed = 0
         self._closed = False
+        self._in_write = False
         self._write_metadata_file(final=False)
         atexit.register(_close_at_exit, weakref.ref(self))
 
@@ -353,7 +359,9 @@ class BagWriter:
             # The open chunk spans a full interval: it goes to the file before this message.
             self.flush()
             self._chunk_start_ns = log_time_ns
+        self._in_write = True
         self._mcap.add_message(channel_id, log_time_ns, data, publish_time_ns)
+        self._in_write = False
         self._last_ns = log_time_ns
         self._channel_counts[channel_id] += 1
         self._chunk_messages += 1
@@ -389,6 +397,11 @@ class BagWriter:
     def flushed_count(self) -> int:
         """Messages in closed chunks: what survives if the process is killed now."""
         return sum(self._flushed[0].values())
+
+    def count(self, topic: str) -> int:
+        """Messages written so far on ``topic`` (0 if it was not added)."""
+        cid = self._channels.get(topic)
+        return 0 if cid is None else self._channel_counts[cid]
 
     @property
     def counts(self) -> dict[str, int]:
@@ -437,6 +450,16 @@ class BagWriter:
         ``metadata.yaml``. Safe to call more than once.
         """
         if self._closed:
+            return
+        if self._in_write:
+            # An exception (e.g. KeyboardInterrupt) arrived inside the MCAP library: the open
+            # chunk may hold a torn record. Leave the file as a crash would (closed chunks
+            # intact, no summary) rather than finish it with damaged data.
+            self._closed = True
+            self._stream.close()
+            warnings.warn(f'{self.file_path}: a write was interrupted; the bag was left '
+                          'unfinished (the open chunk is lost, the rest reads back)',
+                          RuntimeWarning, stacklevel=2)
             return
         self.flush()
         self._closed = True

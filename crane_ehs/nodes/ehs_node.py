@@ -69,6 +69,7 @@ class EhsNode(Node):
         self._scale = self.config.angle_scale
         self._offset = self.config.angle_offset_rad
         self._joint = self.config.joint_name
+        self._out = Float64()
 
     def on_joint_state(self, msg: JointState) -> None:
         """Admit one sample, advance the harvester to it, publish the outputs."""
@@ -86,9 +87,13 @@ class EhsNode(Node):
             return
         h = self.harvester
         h.push(t_s, self._scale * pos + self._offset, self._scale * vel)
-        self._pub_u.publish(Float64(data=h.voltage_v))
-        self._pub_p.publish(Float64(data=h.power_w))
-        self._pub_e.publish(Float64(data=h.energy_j))
+        out = self._out  # reused: publish() serialises before returning
+        out.data = h.voltage_v
+        self._pub_u.publish(out)
+        out.data = h.power_w
+        self._pub_p.publish(out)
+        out.data = h.energy_j
+        self._pub_e.publish(out)
         self._diag.tick(t_s)
 
     def _status(self) -> dict:

@@ -71,7 +71,8 @@ class HoistNode(Node):
         self.dt_s = 1.0 / self.config.publish_rate_hz
         self.end_s = self.config.duration_s if self.config.duration_s > 0 else math.inf
         self.published = 0
-        self._names = list(JOINT_NAMES)
+        self._js = conversions.JointStateBuilder(JOINT_NAMES)
+        self._clock_msg = Clock()
         self._pub_js = self.create_publisher(JointState, 'joint_states', coupling_qos())
         self._pub_clock = self.create_publisher(Clock, '/clock', 10)
         self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
@@ -126,9 +127,9 @@ class HoistNode(Node):
             i = self._k
             t = self._t[i]
             if self.published % every == 0:
-                self._pub_clock.publish(conversions.clock(t))
-            self._pub_js.publish(conversions.joint_state(
-                t, self._names, self._pos[i], self._vel[i], self._eff[i]))
+                self._clock_msg.clock = conversions.time_from_s(t)
+                self._pub_clock.publish(self._clock_msg)
+            self._pub_js.publish(self._js.build(t, self._pos[i], self._vel[i], self._eff[i]))
             self.published += 1
             self._k += 1
             self._t_pub = t
