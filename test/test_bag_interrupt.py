@@ -22,22 +22,25 @@ pytest.importorskip('rclpy')
 from crane_ehs.bag import BagError, BagReader, BagWarning, BagWriter
 
 # A writer process: 1 ms of log time per Float64 message, a chunk every 20 ms of log time; it
-# prints the number of messages safely flushed each time a chunk is closed.
+# prints the number of messages safely flushed each time a chunk is closed. Signals set a flag
+# that ends the loop between writes, as rclpy's handlers do for the recorder node; 'int' then
+# leaves the with-block (close), 'term' just returns and leaves closing to atexit.
 WRITER = r'''
 import signal, sys
 from crane_ehs.bag import BagWriter
 from rclpy.serialization import serialize_message
 from std_msgs.msg import Float64
 mode, path = sys.argv[1], sys.argv[2]
-if mode == 'term':
-    signal.signal(signal.SIGTERM, lambda *a: sys.exit(0))   # atexit then closes the bag
+stop = []
+signal.signal(signal.SIGINT, lambda *a: stop.append(1))
+signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
 w = BagWriter(path, chunk_interval_s=0.02, custom_data={'mode': mode})
 w.add_topic('/crane/ehs/power', 'std_msgs/msg/Float64')
 flushed = 0
 i = 0
 def loop():
     global flushed, i
-    while True:
+    while not stop:
         w.write('/crane/ehs/power', serialize_message(Float64(data=float(i))), i * 1_000_000)
         i += 1
         if w.chunks_flushed != flushed:
@@ -242,3 +245,51 @@ def test_missing_and_empty_paths_raise_bag_error(tmp_path):
     (tmp_path / 'metadata.yaml').write_text('just: [a, list')
     with pytest.raises(BagError, match='metadata.yaml: cannot parse'):
         BagReader(tmp_path)
+
+
+def test_foreign_unchunked_mcap_reads_as_finished(tmp_path):
+    """A file from another writer (mcap library, no chunks, no rosbag2 record) is not 'cut'."""
+    from mcap.writer import Writer
+    from rclpy.serialization import serialize_message
+    from std_msgs.msg import Float64
+
+    from crane_ehs.bag.definitions import message_definition
+
+    p = tmp_path / 'foreign.mcap'
+    with open(p, 'wb') as f:
+        w = Writer(f, use_chunking=False)
+        w.start(profile='ros2', library='test')
+        d = message_definition('std_msgs/msg/Float64')
+        sid = w.register_schema('std_msgs/msg/Float64', 'ros2msg', d.text.encode())
+        cid = w.register_channel('/y', 'cdr', sid)
+        for i in range(5):
+            w.add_message(cid, 100 + i, serialize_message(Float64(data=i / 2)), 100 + i)
+        w.finish()
+    r = BagReader(p)
+    assert not r.truncated and r.message_count == 5
+    assert [(ns, m.data) for _, ns, m in r.messages()] == [(100 + i, i / 2) for i in range(5)]
+
+
+def test_exception_inside_write_leaves_the_file_unfinished_not_damaged(tmp_path, monkeypatch):
+    from rclpy.serialization import serialize_message
+    from std_msgs.msg import Float64
+
+    path = tmp_path / 'torn'
+    w = BagWriter(path, chunk_interval_s=0.02)
+    w.add_topic('/x', 'std_msgs/msg/Float64')
+    for i in range(100):
+        w.write('/x', serialize_message(Float64(data=float(i))), i * 1_000_000)
+
+    def torn(*args, **kwargs):
+        raise KeyboardInterrupt  # as if the signal arrived inside the MCAP library
+
+    monkeypatch.setattr(w._mcap, 'add_message', torn)
+    with pytest.raises(KeyboardInterrupt):
+        w.write('/x', b'', 200_000_000)  # past the chunk span: the open chunk is flushed first
+    flushed = w.flushed_count
+    assert flushed == 100
+    with pytest.warns(RuntimeWarning, match='interrupted'):
+        w.close()
+    with pytest.warns(BagWarning, match='unfinished'):
+        r = BagReader(path)
+    assert [m.data for _, _, m in r.messages()] == [float(i) for i in range(flushed)]

@@ -147,7 +147,7 @@ class _McapFile:
     def _records(self, on_truncation: Callable[[int], None]) -> Iterator[Any]:
         """Stream records; stop cleanly at a truncation, raise BagError on corruption."""
         from mcap.exceptions import EndOfFile, RecordLengthLimitExceeded
-        from mcap.records import Chunk
+        from mcap.records import Chunk, Footer
         from mcap.stream_reader import StreamReader, breakup_chunk
 
         self._f.seek(0)
@@ -173,6 +173,8 @@ class _McapFile:
                     return
                 msg = f'{self.path}: corrupt record at byte {offset} ({_describe(exc)})'
                 raise BagError(msg) from None
+            if isinstance(rec, Footer):
+                self.saw_footer = True
             if isinstance(rec, Chunk):
                 try:
                     inner = breakup_chunk(rec, validate_crc=True)
@@ -199,6 +201,7 @@ class _McapFile:
             self.truncated = True
             self.lost_bytes = self._size - offset
 
+        self.saw_footer = False
         for rec in self._records(truncated):
             if isinstance(rec, Message):
                 self.counts[rec.channel_id] = self.counts.get(rec.channel_id, 0) + 1
@@ -213,8 +216,8 @@ class _McapFile:
                 self.counts.setdefault(rec.id, 0)
             elif isinstance(rec, Metadata):
                 self.metadata[rec.name] = dict(rec.metadata)
-        if not self.truncated:
-            # Streamed to the end without a usable summary: a footer-less but whole file.
+        if not self.truncated and not self.saw_footer:
+            # Ends cleanly between records but without a footer: still an unfinished file.
             self.truncated = True
             self.lost_bytes = 0
 
