@@ -187,46 +187,20 @@ def _rk4(c, x, v, u, e, dt, q0, qm, q1):
     return x, v, u, e
 
 
-@numba.njit(cache=True, fastmath=_FM)
-def advance(c, st, t1, a1, r1):
+@numba.njit(cache=True, inline='always', fastmath=_FM)
+def _interval(c, t0, a0, r0, x, v, u, e, cb, sb, count, t1, a1, r1):
     """
-    Integrate from the stored previous sample to (t1, a1, r1); update ``st`` in place.
+    Integrate over one sample interval; the shared body of :func:`advance` and
+    :func:`advance_block` (inlined into both, so both round alike).
 
-    Trigonometry: cos/sin of phi5 are carried along by exact rotations through small angles
-    (Taylor series) and recomputed from the absolute angle every ``REANCHOR`` samples, so a
-    sub-step costs no libm call; the drift between re-anchors is ~1e-14.
-
-    Parameters
-    ----------
-    c : ndarray, shape (N_COEF,)
-        Coefficient vector.
-    st : ndarray, shape (N_STATE,)
-        State vector, updated in place.
-    t1, a1, r1 : float
-        Sample time [s], sheave angle phi4 [rad], sheave rate [rad/s].
-
-    Returns
-    -------
-    int
-        ``OK``, ``ERR_NONFINITE`` (an input is NaN/inf), ``ERR_TIME`` (t1 not after the
-        previous sample) or ``ERR_STATE`` (the integration diverged; state left unchanged).
+    Returns ``(status, x, v, u, e, cos phi5, sin phi5, count)``; on an error the inputs are
+    returned unchanged.
     """
     if not (math.isfinite(t1) and math.isfinite(a1) and math.isfinite(r1)):
-        return ERR_NONFINITE
-    if st[S_HAVE] == 0.0:
-        st[S_T] = t1
-        st[S_A] = a1
-        st[S_R] = r1
-        st[S_HAVE] = 1.0
-        st[S_COS] = math.cos(c[C_IWH] * a1)
-        st[S_SIN] = math.sin(c[C_IWH] * a1)
-        st[S_COUNT] = 0.0
-        return OK
-    t0 = st[S_T]
+        return ERR_NONFINITE, x, v, u, e, cb, sb, count
     if not t1 > t0:
-        return ERR_TIME
-    a0 = st[S_A]
-    r0 = st[S_R]
+        return ERR_TIME, x, v, u, e, cb, sb, count
+    x0, v0, u0, e0, cb0, sb0 = x, v, u, e, cb, sb
     h = t1 - t0
     da = a1 - a0
     # Sub-steps: bounded in time, and at least C_STEPS_REV per crank revolution. The slack
@@ -240,22 +214,20 @@ def advance(c, st, t1, a1, r1):
     r0h = r0 * h
     r1h = r1 * h
     inv_h = 1.0 / h
-    x = st[S_X]
-    v = st[S_V]
-    u = st[S_U]
-    e = st[S_E]
-    cb = st[S_COS]
-    sb = st[S_SIN]
-    _, w0, acc0 = _hermite(r0h, da, r1h, inv_h, 0.0)
-    q0 = _qdd(c, cb, sb, w0, acc0)
+    inv_h2 = inv_h * inv_h
+    # Hermite rate and acceleration at s = 0 (the rate there is r0 by construction).
+    q0 = _qdd(c, cb, sb, r0, (6.0 * da - 4.0 * r0h - 2.0 * r1h) * inv_h2)
     if n == 1:
-        # One sub-step per sample (the common case at >= 1 kHz): straight-line code.
-        offm, wm, accm = _hermite(r0h, da, r1h, inv_h, 0.5)
-        _, we, acce = _hermite(r0h, da, r1h, inv_h, 1.0)
+        # One sub-step per sample (the common case at >= 1 kHz): straight-line code with
+        # the Hermite polynomials evaluated at s = 1/2 and s = 1 by hand.
+        offm = 0.125 * (r0h - r1h) + 0.5 * da
+        wm = (1.5 * da - 0.25 * (r0h + r1h)) * inv_h
+        accm = (r1h - r0h) * inv_h2
+        acce = (2.0 * r0h + 4.0 * r1h - 6.0 * da) * inv_h2
         cm, sm = _rotate(c, cb, sb, a0, 0.0, offm)
         cb, sb = _rotate(c, cb, sb, a0, 0.0, da)
         qm = _qdd(c, cm, sm, wm, accm)
-        q1 = _qdd(c, cb, sb, we, acce)
+        q1 = _qdd(c, cb, sb, r1, acce)
         x, v, u, e = _rk4(c, x, v, u, e, h, q0, qm, q1)
     else:
         dt = h / n
@@ -274,43 +246,132 @@ def advance(c, st, t1, a1, r1):
             q0 = q1
             offb = offe
     if not (math.isfinite(x) and math.isfinite(v) and math.isfinite(u) and math.isfinite(e)):
-        return ERR_STATE
-    count = st[S_COUNT] + 1.0
+        return ERR_STATE, x0, v0, u0, e0, cb0, sb0, count
+    count += 1.0
     if count >= REANCHOR:
         cb = math.cos(c[C_IWH] * a1)
         sb = math.sin(c[C_IWH] * a1)
         count = 0.0
-    st[S_X] = x
-    st[S_V] = v
-    st[S_U] = u
-    st[S_E] = e
+    return OK, x, v, u, e, cb, sb, count
+
+
+@numba.njit(cache=True, inline='always')
+def _coef_tuple(c):
+    """The coefficient vector as a tuple: kept in registers, never re-read after a store."""
+    return (c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10], c[11], c[12],
+            c[13], c[14], c[15], c[16])
+
+
+@numba.njit(cache=True, inline='always')
+def _start(cc, st, t1, a1, r1):
+    if not (math.isfinite(t1) and math.isfinite(a1) and math.isfinite(r1)):
+        return ERR_NONFINITE
     st[S_T] = t1
     st[S_A] = a1
     st[S_R] = r1
-    st[S_COS] = cb
-    st[S_SIN] = sb
-    st[S_COUNT] = count
+    st[S_HAVE] = 1.0
+    st[S_COS] = math.cos(cc[C_IWH] * a1)
+    st[S_SIN] = math.sin(cc[C_IWH] * a1)
+    st[S_COUNT] = 0.0
     return OK
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath=_FM)
 def advance_block(c, st, t, a, r, out_u, out_e, out_x, out_v):
     """
     Feed samples ``t[i], a[i], r[i]`` in order, recording u, E, x, v after each.
 
+    Trigonometry: cos/sin of phi5 are carried along by exact rotations through small angles
+    (Taylor series) and recomputed from the absolute angle every ``REANCHOR`` samples, so a
+    sub-step costs no libm call; the drift between re-anchors is ~1e-14. The state is kept
+    in registers across samples and written back to ``st`` at the end.
+
     Returns ``(status, index)``: the first failing sample's status and index, or ``(OK, n)``.
     Outputs up to the failing sample are filled; the state stays at the last good sample.
     """
+    cc = _coef_tuple(c)
     n = t.shape[0]
-    for i in range(n):
-        status = advance(c, st, t[i], a[i], r[i])
+    i0 = 0
+    if n and st[S_HAVE] == 0.0:
+        status = _start(cc, st, t[0], a[0], r[0])
         if status != OK:
-            return status, i
-        out_u[i] = st[S_U]
-        out_e[i] = st[S_E]
-        out_x[i] = st[S_X]
-        out_v[i] = st[S_V]
-    return OK, n
+            return status, 0
+        out_u[0] = st[S_U]
+        out_e[0] = st[S_E]
+        out_x[0] = st[S_X]
+        out_v[0] = st[S_V]
+        i0 = 1
+    t0 = st[S_T]
+    a0 = st[S_A]
+    r0 = st[S_R]
+    x = st[S_X]
+    v = st[S_V]
+    u = st[S_U]
+    e = st[S_E]
+    cb = st[S_COS]
+    sb = st[S_SIN]
+    count = st[S_COUNT]
+    status = OK
+    last = n
+    for i in range(i0, n):
+        t1 = t[i]
+        a1 = a[i]
+        r1 = r[i]
+        status, x, v, u, e, cb, sb, count = _interval(cc, t0, a0, r0, x, v, u, e, cb, sb,
+                                                      count, t1, a1, r1)
+        if status != OK:
+            last = i
+            break
+        t0 = t1
+        a0 = a1
+        r0 = r1
+        out_u[i] = u
+        out_e[i] = e
+        out_x[i] = x
+        out_v[i] = v
+    st[S_T] = t0
+    st[S_A] = a0
+    st[S_R] = r0
+    st[S_X] = x
+    st[S_V] = v
+    st[S_U] = u
+    st[S_E] = e
+    st[S_COS] = cb
+    st[S_SIN] = sb
+    st[S_COUNT] = count
+    return status, last
+
+
+@numba.njit(cache=True)
+def advance(c, st, t1, a1, r1):
+    """
+    Integrate from the stored previous sample to (t1, a1, r1); update ``st`` in place.
+
+    This is :func:`advance_block` over a block of one sample (so a push and a block call
+    round identically: FMA contraction could otherwise differ between two compiled copies).
+
+    Parameters
+    ----------
+    c : ndarray, shape (N_COEF,)
+        Coefficient vector.
+    st : ndarray, shape (N_STATE,)
+        State vector, updated in place.
+    t1, a1, r1 : float
+        Sample time [s], sheave angle phi4 [rad], sheave rate [rad/s].
+
+    Returns
+    -------
+    int
+        ``OK``, ``ERR_NONFINITE`` (an input is NaN/inf), ``ERR_TIME`` (t1 not after the
+        previous sample) or ``ERR_STATE`` (the integration diverged; state left unchanged).
+    """
+    buf = np.empty(7)
+    buf[0] = t1
+    buf[1] = a1
+    buf[2] = r1
+    status, _ = advance_block(c, st, buf[0:1], buf[1:2], buf[2:3], buf[3:4], buf[4:5],
+                              buf[5:6], buf[6:7])
+    return status
 
 
 def new_state() -> np.ndarray:
