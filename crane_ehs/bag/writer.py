@@ -17,6 +17,11 @@ The file is what ``ros2 bag record -s mcap`` writes in ROS 2 Jazzy:
   ``update_metadata`` writes at close) and ``ROS_DISTRO`` (as earlier rosbag2 versions wrote;
   rosbag2's reader accepts both keys).
 
+Where it differs from ``ros2 bag record`` (deliberately, none of it affects readers): chunks
+are zstd-compressed with CRCs by default (rosbag2's default is uncompressed without chunk CRCs;
+its ``zstd_fast`` preset is close to ours); the header's library string names crane_ehs and the
+mcap Python writer; message ``sequence`` is 0; an empty bag stores ``starting_time`` 0.
+
 Beyond rosbag2, every bag says how it was made: ``custom_data`` (in ``metadata.yaml`` and the
 ``rosbag2`` record) always carries ``crane_ehs.version``, plus whatever the caller passes, and
 the caller's ``metadata`` mapping becomes extra MCAP metadata records written at the start of
