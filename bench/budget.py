@@ -42,9 +42,12 @@ def main() -> int:
     t_first = time.perf_counter() - t0
 
     times = []
+    cpu = []
     for _ in range(args.repeat):
         t0 = time.perf_counter()
+        c0 = time.process_time()
         tr = run_budget(t, p, params)
+        cpu.append(time.process_time() - c0)
         times.append(time.perf_counter() - t0)
     best = min(times)
     s = tr.summary()
@@ -54,6 +57,7 @@ def main() -> int:
     print(f'run_budget: best {best:.3f} s of {args.repeat} '
           f'({t.size / best / 1e6:.2f} M samples/s); all: '
           + ', '.join(f'{x:.3f}' for x in times))
+    print(f'run_budget CPU time (less sensitive to other load): best {min(cpu):.3f} s')
 
     b = SensorNodeBudget(params)
     dt = 1.0 / args.rate_hz

@@ -187,6 +187,8 @@ def _initial_state(pk: _Packed, p: SensorNodeParams) -> np.ndarray:
     st[_k.S_E] = pk.e_init_j
     st[_k.S_E0] = pk.e_init_j
     v0 = float(_k.voltage_of(pk.e_init_j, *pk.vargs()))
+    st[_k.S_V] = v0
+    st[_k.S_LAST_H] = -1.0
     if v0 >= p.pmic.v_ok_high_v:
         st[_k.S_ENABLED] = 1.0
         st[_k.S_PHASE] = _k.SLEEP
@@ -296,7 +298,7 @@ class SensorNodeBudget:
     @property
     def storage_voltage_v(self) -> float:
         """Open-circuit storage voltage [V]."""
-        return float(_k.voltage_of(self._st[_k.S_E], *self._vargs))
+        return float(self._st[_k.S_V])
 
     @property
     def soc_frac(self) -> float:

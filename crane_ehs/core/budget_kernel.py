@@ -80,7 +80,10 @@ S_QUIESCENT = 14
 S_ESR = 15
 S_E0 = 16
 S_UPTIME = 17  # time with the output enabled [s]
-N_STATE = 18
+S_V = 18  # voltage_of(S_E), kept in step with S_E
+S_LAST_H = 19  # substep of the cached leakage decay
+S_LAST_DECAY = 20  # exp(-k * S_LAST_H)
+N_STATE = 21
 
 LOAD_STATES = ('off', 'sleep', 'measure', 'transmit')
 OFF, SLEEP, MEASURE, TRANSMIT = 0, 1, 2, 3
@@ -266,7 +269,7 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
     while True:
         # Sample instants due now (several if dt spans more than one period).
         while st[S_T] >= st[S_NEXT_SAMPLE] - _T_EPS:
-            v = voltage_of(st[S_E], pa, soc_tab, ocv_tab, ecum)
+            v = st[S_V]
             if st[S_ENABLED] == 1.0 and st[S_PHASE] == SLEEP and _can_start(st[S_E], v, pa):
                 if pa[P_T_MEAS] > 0.0:
                     st[S_PHASE] = MEASURE
@@ -292,7 +295,7 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
         h = max(h, 0.0)
 
         e0 = st[S_E]
-        v = voltage_of(e0, pa, soc_tab, ocv_tab, ecum)
+        v = st[S_V]
 
         # Harvest: cold-start path below VSTOR_CHGEN, main boost charger above it.
         if v >= pa[P_CHGEN]:
@@ -349,7 +352,11 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
             p_leak_c = pa[P_LEAK_I] * v
         a = p_net - p_esr - p_leak_c
         if k > 0.0:
-            decay = math.exp(-k * h)
+            # Constant-rate streams repeat h: reuse the exponential.
+            if h != st[S_LAST_H]:
+                st[S_LAST_H] = h
+                st[S_LAST_DECAY] = math.exp(-k * h)
+            decay = st[S_LAST_DECAY]
             e1 = a / k + (e0 - a / k) * decay
         else:
             e1 = e0 + a * h
@@ -419,6 +426,7 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
 
         # VBAT_OK-style output enable with hysteresis on the open-circuit storage voltage.
         v1 = voltage_of(e1, pa, soc_tab, ocv_tab, ecum)
+        st[S_V] = v1
         if st[S_ENABLED] == 1.0:
             if v1 < pa[P_V_OK_LO]:
                 if st[S_PHASE] == MEASURE or st[S_PHASE] == TRANSMIT:
@@ -452,7 +460,7 @@ def run_trace(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, t, p, vi
         if i > 0:
             advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum,
                     t[i] - t[i - 1], p[i - 1], vin[i - 1], has_vin)
-        out_v[i] = voltage_of(st[S_E], pa, soc_tab, ocv_tab, ecum)
+        out_v[i] = st[S_V]
         out_soc[i] = soc_of(st[S_E], pa, soc_tab, ocv_tab, ecum)
         out_en[i] = st[S_ENABLED] == 1.0
         out_state[i] = np.int8(st[S_PHASE])
