@@ -34,7 +34,7 @@ def test_every_documented_subcommand_exists():
     from crane_ehs.cli import COMMANDS
 
     names = {n for n, _ in COMMANDS}
-    used = set(re.findall(r'crane-ehs ([a-z][a-z-]+)', README))
+    used = set(re.findall(r'crane-ehs ([a-z][a-z-]+)', README)) - {'command'}
     assert used <= names, used - names
     for name, module in COMMANDS:
         path = REPO / (module.replace('.', '/') + '.py')
