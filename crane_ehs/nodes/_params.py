@@ -81,7 +81,17 @@ def declare_params(node: Node, prefix: str, cls: type[Params], *,
             p = node.declare_parameter(name, _ros_default(defaults[row['name']]),
                                        descriptor_for(row, read_only=read_only))
         except Exception as exc:  # rclpy raises several exception types for bad overrides
-            msg = f'parameter {name}: {exc} (allowed: {row["range"]} {row["unit"]})'
+            # Same wording as the dataclass validation, whichever check fired first.
+            given = getattr(node, '_parameter_overrides', {}).get(name)
+            shown = repr(given.value) if given is not None else '(given value)'
+            if 'Type' in type(exc).__name__:
+                tp = row['type']
+                want = getattr(tp, '__name__', str(tp))
+                msg = (f'{name} = {shown} has the wrong type: expected {want} (write doubles '
+                       f'with a decimal point); allowed: {row["range"]} {row["unit"]}')
+            else:
+                msg = (f'{name} = {shown} is out of range; allowed: {row["range"]} '
+                       f'{row["unit"]}')
             raise ConfigError(msg) from None
         values[row['name']] = p.value
     try:

@@ -1,0 +1,68 @@
+"""hoist_node: pacing by real_time_factor, the published stream, parameters and diagnostics."""
+
+import math
+
+import pytest
+
+pytest.importorskip('rclpy')
+
+from sensor_msgs.msg import JointState  # noqa: E402
+
+from crane_ehs.core.hoist import JOINT_NAMES  # noqa: E402
+from crane_ehs.nodes import hoist_node as hn  # noqa: E402
+from crane_ehs.nodes._params import ConfigError  # noqa: E402
+from crane_ehs.testing import config_path, make_node  # noqa: E402
+
+
+def test_timer_keeps_sim_time_at_real_time_factor(ros_context, monkeypatch):
+    wall = [100.0]
+    monkeypatch.setattr(hn.time, 'monotonic', lambda: wall[0])
+    node = make_node(hn.HoistNode, context=ros_context, params_file=config_path(),
+                     params={'real_time_factor': 2.5, 'block_size': 7})
+    try:
+        node._on_timer()                     # first tick only starts the wall clock
+        assert node.published == 0
+        for k in range(1, 41):
+            wall[0] = 100.0 + 0.01 * k       # 10 ms ticks of wall time
+            node._on_timer()
+            assert node.t_s == pytest.approx(0.025 * k, abs=1.5e-3)
+        assert node.published == round(0.4 * 2.5 * 1000)
+        stamps_ok = node.sim.t_s >= node.t_s  # the model may run ahead by < one block
+        assert stamps_ok and node.sim.t_s - node.t_s < 7e-3 + 1e-9
+    finally:
+        node.destroy_node()
+
+
+def test_published_stream_is_every_dof_at_sim_time(graph):
+    node = graph.add(hn.HoistNode, params={'real_time_factor': 0.0, 'duration_s': 0.05})
+    js = graph.probe('/crane/joint_states', JointState)
+    assert graph.spin_until(lambda: node._pub_js.get_subscription_count() >= 1)
+    while not node.done:
+        node.step()
+    assert node.published == 50
+    assert graph.spin_until(lambda: len(js.messages) == 50)
+    first, last = js.messages[0], js.messages[-1]
+    assert list(first.name) == list(JOINT_NAMES)
+    assert (first.header.stamp.sec, first.header.stamp.nanosec) == (0, 1_000_000)
+    assert (last.header.stamp.sec, last.header.stamp.nanosec) == (0, 50_000_000)
+    assert all(len(m.position) == len(m.velocity) == len(m.effort) == len(JOINT_NAMES)
+               for m in js.messages)
+    assert all(math.isfinite(v) for m in js.messages for v in m.position)
+    st = node._status()
+    assert st['values']['samples_published'] == 50 and st['level'] == 0
+
+
+def test_bad_values_stop_start_up_naming_the_parameter(ros_context):
+    with pytest.raises(ConfigError, match=r'^publish_rate_hz = 0\.0 is out of range'):
+        make_node(hn.HoistNode, context=ros_context, params={'publish_rate_hz': 0.0})
+    with pytest.raises(ConfigError,
+                       match=r'^model\.structure\.m_load_kg = -1\.0 is out of range; allowed: '
+                       r'\(0, inf\) kg'):
+        make_node(hn.HoistNode, context=ros_context,
+                  params={'model.structure.m_load_kg': -1.0})
+    with pytest.raises(ConfigError, match=r'^publish_rate_hz = 2000 has the wrong type: '
+                       r'expected float'):
+        make_node(hn.HoistNode, context=ros_context, params={'publish_rate_hz': 2000})
+    with pytest.raises(ConfigError, match=r"scenario_file = '/nonexistent.yaml'"):
+        make_node(hn.HoistNode, context=ros_context,
+                  params={'scenario_file': '/nonexistent.yaml'})
