@@ -4,7 +4,8 @@ Speed of the hoist model: compiled RK4 against real time and against scipy's LSO
 Prints, for the paper's 10 s step-start run sampled at 1 ms:
 
 - numba compile time, cold (empty cache directory) and cached (loading the cache);
-- the coupled model's real-time factor on one core (``HoistSimulator.advance``);
+- the coupled model's real-time factor on one core (``HoistSimulator.advance``; CPU time of
+  this process, best of 10, with the wall time beside it);
 - the accuracy of that run and of LSODA at the loosest tolerance that is at least as accurate
   (both against a DOP853 reference at rtol 1e-12), and LSODA's wall time with the model's
   plain-Python right-hand side (``rhs.py_func``: the same code, interpreted) on the same run;
@@ -77,18 +78,22 @@ def main() -> int:
 
     params = HoistParams()
     HoistSimulator(params).advance(10, dt)  # load the compiled kernels in this process
-    best = np.inf
-    for _ in range(3):
+    # Best of several runs; CPU time (process_time) is what "one core" means on a shared
+    # machine, wall time is printed beside it.
+    best_wall = best = np.inf
+    for _ in range(10):
         sim = HoistSimulator(params)
-        t0 = time.perf_counter()
+        w0, c0 = time.perf_counter(), time.process_time()
         samples = sim.advance(n, dt)
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.process_time() - c0)
+        best_wall = min(best_wall, time.perf_counter() - w0)
     rk4_cols = np.column_stack([samples.joint_position, samples.joint_velocity,
                                 samples.motor_torque_n_m])
-    print(f'RK4 (compiled): {duration:g} s simulated in {best * 1e3:.1f} ms -> '
-          f'{duration / best:.0f}x real time; step {1e3 * dt / sim.substeps(dt):.4f} ms '
-          f'({sim.substeps(dt)} per {dt * 1e3:g} ms sample), stability limit '
-          f'{sim.stability_limit_s * 1e3:.4f} ms')
+    print(f'RK4 (compiled): {duration:g} s simulated in {best * 1e3:.1f} ms CPU '
+          f'({best_wall * 1e3:.1f} ms wall) -> {duration / best:.0f}x real time on one core '
+          f'({duration / best_wall:.0f}x by wall clock); step '
+          f'{1e3 * dt / sim.substeps(dt):.4f} ms ({sim.substeps(dt)} per {dt * 1e3:g} ms '
+          f'sample), stability limit {sim.stability_limit_s * 1e3:.4f} ms')
 
     fun_c, x0 = make_rhs(params, compiled=True)
     t0 = time.perf_counter()
@@ -114,24 +119,26 @@ def main() -> int:
         print('  (no LSODA tolerance tried reached the RK4 accuracy; using the tightest)')
     rtol, err = chosen
     fun_py, _ = make_rhs(params, compiled=False)
-    t0 = time.perf_counter()
+    w0, c0 = time.perf_counter(), time.process_time()
     sol = solve_ivp(fun_py, (0.0, duration), x0, method='LSODA', rtol=rtol, atol=rtol * 1e-2,
                     t_eval=t_eval)
-    t_lsoda = time.perf_counter() - t0
+    t_lsoda = time.process_time() - c0
+    t_lsoda_wall = time.perf_counter() - w0
     print(f'LSODA with the Python rhs at rtol {rtol:.0e} (error {err:.2e} vs RK4 '
-          f'{err_rk4:.2e}): {t_lsoda:.2f} s, nfev {sol.nfev} -> RK4 is {t_lsoda / best:.0f}x '
-          'faster')
+          f'{err_rk4:.2e}): {t_lsoda:.2f} s CPU ({t_lsoda_wall:.2f} s wall), nfev {sol.nfev} '
+          f'-> RK4 is {t_lsoda / best:.0f}x faster (CPU; {t_lsoda_wall / best_wall:.0f}x wall)')
 
     sim = HoistSimulator(params)
     sim.advance(100, dt)
     # 10 s of lifting in all: the paper's 10 m ropes allow about 20 s.
     calls = 99
-    t0 = time.perf_counter()
+    w0, c0 = time.perf_counter(), time.process_time()
     for _ in range(calls):
         sim.advance(100, dt)
-    per_call = (time.perf_counter() - t0) / calls
-    print(f'advance(100, 1e-3): {per_call * 1e6:.0f} us per call ({0.1 / per_call:.0f}x real '
-          'time including sample packing)')
+    per_call = (time.process_time() - c0) / calls
+    per_call_wall = (time.perf_counter() - w0) / calls
+    print(f'advance(100, 1e-3): {per_call * 1e6:.0f} us CPU ({per_call_wall * 1e6:.0f} us wall) '
+          f'per call -> {0.1 / per_call:.0f}x real time including sample packing')
     print(f'load average after: {os.getloadavg()[0]:.2f}')
     return 0
 
