@@ -16,7 +16,9 @@ energy amount and the account closes by construction up to round-off. Per intern
 solved exactly over ``h`` (exponential for ``k > 0``), then clamped to ``[0, E_ov]`` with the
 excess booked as shed input (overvoltage) or the deficit taken back from the draws.
 
-Array layouts (indices below) are private to :mod:`crane_ehs.core.budget`.
+Array layouts (indices below) are private to :mod:`crane_ehs.core.budget`. The kernels use
+numba's ``error_model='numpy'`` (no zero-division checks in the hot loop, a third of the run
+time); every division is guarded instead, and the property tests assert that nothing is NaN.
 """
 
 from __future__ import annotations
@@ -92,7 +94,7 @@ _T_EPS = 1e-9  # [s] events closer than this are simultaneous
 _V_FLOOR = 0.1  # [V] lowest voltage used for the charging current through the ESR
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def cell_energy(soc, soc_tab, ocv_tab, ecum, q_c):
     """Stored energy of the cell at ``soc``: E = Q * integral_0^soc OCV(s) ds [J]."""
     n = soc_tab.shape[0]
@@ -108,7 +110,7 @@ def cell_energy(soc, soc_tab, ocv_tab, ecum, q_c):
     return ecum[i] + q_c * (ocv_tab[i] * x + 0.5 * m * x * x)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def cell_soc(e, soc_tab, ocv_tab, ecum, q_c):
     """Inverse of :func:`cell_energy` (exact for the piecewise-linear OCV)."""
     n = soc_tab.shape[0]
@@ -127,7 +129,7 @@ def cell_soc(e, soc_tab, ocv_tab, ecum, q_c):
     return soc_tab[i] + x
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def _ocv_at(soc, soc_tab, ocv_tab):
     n = soc_tab.shape[0]
     if soc <= soc_tab[0]:
@@ -141,7 +143,7 @@ def _ocv_at(soc, soc_tab, ocv_tab):
     return ocv_tab[i] + w * (ocv_tab[i + 1] - ocv_tab[i])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def voltage_of(e, pa, soc_tab, ocv_tab, ecum):
     """Open-circuit storage voltage [V] at stored energy ``e`` [J]."""
     if pa[P_KIND] == 0.0:
@@ -151,7 +153,7 @@ def voltage_of(e, pa, soc_tab, ocv_tab, ecum):
     return _ocv_at(cell_soc(e, soc_tab, ocv_tab, ecum, pa[P_Q_C]), soc_tab, ocv_tab)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def soc_of(e, pa, soc_tab, ocv_tab, ecum):
     """State of charge [0-1]: cell SOC, or E / E_ov for the supercapacitor."""
     if pa[P_KIND] == 0.0:
@@ -159,7 +161,7 @@ def soc_of(e, pa, soc_tab, ocv_tab, ecum):
     return cell_soc(e, soc_tab, ocv_tab, ecum, pa[P_Q_C])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def efficiency(p_in, v, eff_logp, eff_v, eff_tab):
     """Charger efficiency: bilinear in (log10 P_in, V_storage), clamped at the table edges."""
     lp = math.log10(p_in)
@@ -190,7 +192,7 @@ def efficiency(p_in, v, eff_logp, eff_v, eff_tab):
     return a + wp * (b - a)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def _terminal_current(p_net, v, r):
     """
     Terminal current |I| [A] for net terminal power ``p_net`` [W] at open-circuit ``v`` [V].
@@ -215,7 +217,7 @@ def _terminal_current(p_net, v, r):
     return -2.0 * p_net / (v + math.sqrt(disc))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def _state_current(phase, pa):
     if phase == SLEEP:
         return pa[P_I_SLEEP]
@@ -226,7 +228,7 @@ def _state_current(phase, pa):
     return 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def _period(v, pa):
     """Sampling period: fixed, or T = T_max (T_min/T_max)^x, x = clip((V-V_lo)/(V_hi-V_lo))."""
     if pa[P_ADAPTIVE] == 0.0:
@@ -236,7 +238,7 @@ def _period(v, pa):
     return pa[P_PER_MAX] * (pa[P_PER_MIN] / pa[P_PER_MAX]) ** x
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def _can_start(e, v, pa):
     """Whether a measure + transmit cycle can run now without breaching V_UV."""
     r = pa[P_R]
@@ -255,7 +257,7 @@ def _can_start(e, v, pa):
     return e - e_cycle >= pa[P_E_UV]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, v_in, has_vin):
     """
     Advance the state ``st`` in place by ``dt`` [s] at constant input power ``p_in`` [W].
@@ -443,7 +445,7 @@ def advance(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, dt, p_in, 
 LEDGER_COLUMNS = (S_HARVESTED, -1, S_DELIVERED, S_CONV, S_SHED, S_LEAK, S_QUIESCENT, S_ESR)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def run_trace(st, pa, eff_logp, eff_v, eff_tab, soc_tab, ocv_tab, ecum, t, p, vin, has_vin,
               out_v, out_soc, out_en, out_state, out_done, out_missed, out_charging,
               stride, out_led):
