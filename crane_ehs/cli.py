@@ -75,6 +75,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print('crane-ehs: interrupted', file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # Output piped into `head` and friends: not an error of ours.
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except ValueError as exc:
         # Configuration and input errors: a clear one-line message, no traceback.
         print(f'crane-ehs {args.command}: error: {exc}', file=sys.stderr)

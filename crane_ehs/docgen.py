@@ -34,9 +34,33 @@ NODES = [
     ('sensor_node', 'crane_ehs.nodes.sensor_node',
      [('', 'crane_ehs.nodes.config:SensorNodeConfig'),
       ('node.', 'crane_ehs.core.budget:SensorNodeParams')]),
-    ('recorder', 'crane_ehs.nodes.recorder', []),
-    ('replay', 'crane_ehs.nodes.replay', []),
+    ('recorder', 'crane_ehs.nodes.recorder',
+     [('', 'crane_ehs.nodes.recorder:RecorderParams')]),
+    ('replay', 'crane_ehs.nodes.replay', [('', 'crane_ehs.nodes.replay:ReplayParams')]),
 ]
+
+#: Interfaces of nodes whose topics depend on what they record or play.
+EXTRA_TOPICS = {
+    'recorder': [
+        ('sub', '(selected by topics / topic_regex)', 'any (raw CDR)',
+         'QoS matched to the publishers; written to a rosbag2 MCAP bag, log time = the '
+         "node's clock (sim time with use_sim_time)"),
+    ],
+    'replay': [
+        ('pub', '(the recorded topics, remapped)', 'as recorded (raw CDR)',
+         'original timing / rate; QoS as the recorded publishers offered'),
+        ('pub', '/clock (parameter clock_topic)', 'rosgraph_msgs/msg/Clock',
+         'log time of the message about to be published [s]'),
+    ],
+}
+
+#: String-array parameters declared outside the dataclasses (ROS has no dataclass for them).
+EXTRA_PARAMS = {
+    'recorder': [('topics', '[]', '', 'any', 'topics to record (relative names resolve in '
+                  'the node namespace); with topic_regex empty too: every topic')],
+    'replay': [('topics', '[]', '', 'any', 'play only these recorded topics (empty: all)'),
+               ('remap', '[]', '', 'any', "rename topics, each '/from:=/to'")],
+}
 
 
 def _load(path: str):
@@ -69,7 +93,7 @@ def node_reference() -> str:
         doc = (mod.__doc__ or '').strip().splitlines()
         if doc:
             out.append(doc[0].replace(f'``{exe}``: ', '').strip() + '\n')
-        topics = getattr(mod, 'TOPICS', [])
+        topics = getattr(mod, 'TOPICS', EXTRA_TOPICS.get(exe, []))
         if topics:
             out.append('| | topic | type | content |')
             out.append('|---|---|---|---|')
@@ -83,12 +107,15 @@ def node_reference() -> str:
             cls = _load(cls_path) if isinstance(cls_path, str) else cls_path
             for r in describe(cls):
                 rows.append((prefix + r['name'], r))
-        if rows:
+        extra = EXTRA_PARAMS.get(exe, [])
+        if rows or extra:
             out.append('| parameter | default | unit | allowed | description |')
             out.append('|---|---|---|---|---|')
             for name, r in rows:
                 out.append(f'| `{name}` | {_esc(_fmt_default(r["default"]))} | {r["unit"]} | '
                            f'{_esc(r["range"])} | {_esc(r["description"])} |')
+            for name, default, unit, allowed, text in extra:
+                out.append(f'| `{name}` | {default} | {unit} | {allowed} | {_esc(text)} |')
             out.append('')
     return '\n'.join(out).rstrip() + '\n'
 
