@@ -68,14 +68,17 @@ def main():
     print(f'cores: {os.cpu_count()}, load before: {_load()}')
     lyapunov_map((2, 2), params=p, settings=s.replace(transient_periods=1, average_periods=1,
                                                       poincare_cap=1))  # compile / load cache
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     d = lyapunov_map((n_le, n_om), params=p, settings=s)
-    dt = time.perf_counter() - t0
+    dt, cpu = time.perf_counter() - t0, time.process_time() - c0
     n = n_le * n_om
     rate = n / dt
-    print(f'batched engine: {n_le} x {n_om} = {n} points in {dt:.2f} s -> {rate:,.0f} points/s '
-          f'(load after: {_load()})')
-    print(f'  projected 500 x 500: {250_000 / rate:.1f} s; '
+    print(f'batched engine: {n_le} x {n_om} = {n} points in {dt:.2f} s wall -> {rate:,.0f} '
+          f'points/s (load after: {_load()})')
+    # The machine is shared: CPU seconds show what two otherwise idle cores would do.
+    print(f'  CPU time {cpu:.2f} s -> {n / cpu:,.0f} points per CPU-second; on '
+          f'{os.cpu_count()} idle cores 500 x 500 would take ~{250_000 / n * cpu / os.cpu_count():.1f} s')
+    print(f'  projected 500 x 500 at this wall rate: {250_000 / rate:.1f} s; '
           f'chaotic fraction {np.mean(d["lyapunov_per_s"] > 0):.2f}')
     rng = np.random.default_rng(0)
     le = rng.uniform(0.005, 0.15, args.sample)

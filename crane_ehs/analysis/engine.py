@@ -66,7 +66,8 @@ class SweepSettings(Params):
     benettin_eps_m: float = param(1e-5, 'm', 'initial separation of the Benettin method '
                                   '(paper: 1e-5)', low=0.0, low_open=True, high=1e-2)
     poincare_tol_frac: float = param(1e-3, '', 'Poincare points closer than this fraction of '
-                                     'the orbit (peak |x|, peak |x| omega) count as one',
+                                     'the orbit (peak abs(x), and peak abs(x) omega for x\') '
+                                     'count as one',
                                      low=0.0, low_open=True, high=0.5)
     poincare_cap: int = param(64, 'points', 'cap on the distinct Poincare point count '
                               '(reaching it means non-periodic; at most average_periods '
