@@ -178,7 +178,12 @@ class StructureParams(Params):
     m_girder_kg: float = param(
         5500.0, 'kg', 'reduced girder mass with winch trolley m_1, Table 4', **_POS
     )
-    m_load_kg: float = param(1850.0, 'kg', 'load mass m_2, Table 4', **_POS)
+    m_load_kg: float = param(
+        1850.0, 'kg',
+        'load mass m_2, Table 4 (the published 0.208 m/s and 1.47 1/s are for the rated '
+        '5000 kg: MODEL_NOTES item 11)',
+        **_POS,
+    )
     m_drum_kg: float = param(280.0, 'kg', 'rope-drum mass m_3, Table 4', **_POS)
     m_bottom_block_kg: float = param(
         30.0, 'kg', 'doubled bottom-pulley mass m_4, Table 4', **_POS
