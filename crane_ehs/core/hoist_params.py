@@ -193,7 +193,7 @@ class StructureParams(Params):
     )
     b_sheave_n_m_s_per_rad: float = param(
         0.0, 'N m s/rad',
-        'bottom-pulley bearing damping (not in the paper: 0); about 0.5 stops the free spin '
+        'bottom-pulley bearing damping (not in the paper: 0); about 2 stops the free spin '
         'of the unloaded sheave after set-down',
         low=0.0,
     )
