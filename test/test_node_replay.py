@@ -147,9 +147,11 @@ def test_replay_command_process_drives_a_subscriber(graph, bag):
         pytest.skip('crane-ehs entry point not installed')
     ns = '/c' + uuid.uuid4().hex[:8]
     joints = graph.probe(f'{ns}/joint_states', JointState, QoSProfile(depth=1000))
-    # --delay leaves the process time to discover the probe before the first message.
+    # Playback starts once the process has matched the probe (bounded), so a slow discovery
+    # under load cannot eat the first messages.
     proc = subprocess.Popen(
-        [exe, 'replay', str(bag), '--rate', '5', '--delay', '2', '--no-clock',
+        [exe, 'replay', str(bag), '--rate', '5', '--wait-for-subscribers', '30', '--delay',
+         '0.5', '--no-clock',
          '--topics', '/src/joint_states', '--remap', f'/src/joint_states:={ns}/joint_states'],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=dict(os.environ))
     try:

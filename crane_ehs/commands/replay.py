@@ -29,6 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--remap', action='append', default=[], metavar='FROM:=TO',
                         help='publish recorded topic FROM on TO (repeatable)')
     parser.add_argument('--no-clock', action='store_true', help='do not publish /clock')
+    parser.add_argument('--wait-for-subscribers', type=float, default=0.0, metavar='S',
+                        help='wait up to S seconds until every replayed topic has a '
+                        'subscriber before starting (default 0: start at once)')
     parser.add_argument('--delay', type=float, default=0.0, metavar='S',
                         help='wait S seconds (wall time) before the first message, e.g. for '
                              'subscribers to connect')
@@ -50,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
         Parameter('end_s', value=float(args.end)),
         Parameter('publish_clock', value=not args.no_clock),
         Parameter('delay_s', value=float(args.delay)),
+        Parameter('wait_for_subscribers_s', value=float(args.wait_for_subscribers)),
     ]
     if args.topics:
         params.append(Parameter('topics', value=list(args.topics)))

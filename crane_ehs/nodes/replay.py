@@ -60,6 +60,9 @@ class ReplayParams(Params):
     clock_topic: str = param('/clock', 'topic', 'where the log time is published')
     autostart: bool = param(True, 'bool', 'start playing at construction (else call start())')
     delay_s: float = param(0.0, 's', 'wall time to wait before the first message', low=0.0)
+    wait_for_subscribers_s: float = param(
+        0.0, 's', 'before starting, wait until every replayed topic has a subscriber, at most '
+        'this long (0: do not wait); then delay_s applies', low=0.0)
     queue_depth: int = param(1000, '', 'publisher history depth (keep-last)', low=1,
                              high=1_000_000)
     tick_s: float = param(0.001, 's', 'period of the pacing timer', low=1e-5, high=1.0)
@@ -142,8 +145,12 @@ class ReplayNode(Node):
         self.last_clock_ns: int | None = None
         self.done = False
         self._timer = self.create_timer(cfg.tick_s, self.tick, clock=steady)
+        self._wait_until: float | None = None
         if cfg.autostart:
-            self.start()
+            if cfg.wait_for_subscribers_s > 0.0:
+                self._wait_until = wall() + cfg.wait_for_subscribers_s
+            else:
+                self.start()
 
     @property
     def topic_publishers(self) -> dict[str, Any]:
@@ -160,8 +167,20 @@ class ReplayNode(Node):
         if not self.scheduler.started:
             self.scheduler.start(self._wall() + self.config.delay_s)
 
+    def _subscribed(self) -> bool:
+        return all(p.get_subscription_count() > 0 for p in self._replay_pubs.values())
+
     def tick(self) -> None:
         """Publish everything due now (called by the timer; callable directly in tests)."""
+        if self._wait_until is not None:
+            if self._subscribed() or self._wall() >= self._wait_until:
+                if not self._subscribed():
+                    self.get_logger().warning('no subscriber for some replayed topics after '
+                                              f'{self.config.wait_for_subscribers_s} s; '
+                                              'playing anyway')
+                self._wait_until = None
+                self.start()
+            return
         if self.done or not self.scheduler.started:
             return
         for item in self.scheduler.ready(limit=10_000):
