@@ -183,3 +183,34 @@ def test_brake_engagement_agrees_with_radau():
     cap = PAPER.brake.capacity_n_m
     assert np.min(s.brake_torque_n_m) == pytest.approx(-cap)
     assert abs(s.drum_speed_rad_per_s[-1]) < 0.05
+
+
+def test_scenario_as_dict_is_accepted():
+    d = {'name': 'd', 'phases': [{'name': 'lift', 'motor': 'up', 'duration_s': 0.2}]}
+    sim = HoistSimulator(PAPER, d)
+    assert sim.scenario == Scenario.from_dict(d)
+    sim.advance(300, 1e-3)
+    assert sim.phase == 'idle'
+
+
+def test_ramp_start_follows_eq_4a_and_softens_the_start():
+    import math
+
+    from crane_ehs.core import hoist_kernel as hk
+    from crane_ehs.core.hoist import _ctrl_for
+
+    ph = Phase(motor='up', start_profile='ramp', start_delay_s=0.5, start_rise_s=1.257)
+    ctrl = _ctrl_for(ph, 2.0, 1.0)  # phase starting at t = 2 s
+    for t, expect in ((2.4, 0.0), (2.5, 0.0), (2.5 + 1.257 / 2, 0.5), (2.5 + 1.257, 1.0),
+                      (9.0, 1.0), (2.5 + 0.3, 0.5 * (1 - math.cos(math.pi * 0.3 / 1.257)))):
+        assert hk.supply_amplitude(t, ctrl) == pytest.approx(expect, abs=1e-12)
+
+    def peak_girder_acc(profile):
+        sc = Scenario(phases=(Phase(motor='up', start_profile=profile, duration_s=4.0),))
+        s = HoistSimulator(PAPER, sc).advance(4000, 1e-3)
+        return np.abs(s.girder_acceleration_m_per_s2).max(), s
+
+    step, _ = peak_girder_acc('step')
+    ramp, s = peak_girder_acc('ramp')
+    assert ramp < 0.7 * step  # a soft start loads the girder less
+    assert s.load_velocity_m_per_s[-500:].mean() == pytest.approx(0.214, abs=0.005)

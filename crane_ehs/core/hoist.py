@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
@@ -337,8 +337,10 @@ class HoistSimulator:
     ----------
     params : HoistParams, optional
         Defaults: the paper's Tables 1-4.
-    scenario : Scenario, optional
-        Defaults to an open-ended lift with the paper's immediate step start at t = 0.
+    scenario : Scenario or mapping, optional
+        Defaults to an open-ended lift with the paper's immediate step start at t = 0. A
+        mapping is read with :meth:`Scenario.from_dict` (a file path is the caller's job:
+        :meth:`Scenario.from_yaml`).
 
     Notes
     -----
@@ -347,7 +349,8 @@ class HoistSimulator:
     name ``'idle'``).
     """
 
-    def __init__(self, params: HoistParams | None = None, scenario: Scenario | None = None):
+    def __init__(self, params: HoistParams | None = None,
+                 scenario: Scenario | Mapping | None = None):
         if params is None:
             params = HoistParams()
         if not isinstance(params, HoistParams):
@@ -355,6 +358,8 @@ class HoistSimulator:
             raise ValueError(msg)  # noqa: TRY004 (project convention: ValueError)
         if scenario is None:
             scenario = Scenario()
+        elif isinstance(scenario, Mapping):
+            scenario = Scenario.from_dict(scenario)
         if not isinstance(scenario, Scenario):
             msg = f'scenario = {scenario!r}: expected a Scenario'
             raise ValueError(msg)  # noqa: TRY004 (project convention: ValueError)
