@@ -3,7 +3,8 @@
 Runs the coupled motor / drive-train / rope / girder / load model from the paper's zero
 initial state. Without --scenario: the paper's immediate step start at t = 0, lift only, for
 --duration seconds (default 10). With --scenario FILE (e.g. config/scenarios/
-operating_cycle.yaml) it runs the scenario until its last phase ends (or for --duration).
+operating_cycle.yaml) it runs the scenario until its last phase ends, or for --duration
+(default 10 s if a phase never ends).
 --config reads model parameters from a ROS 2 parameter file (section hoist_node.model).
 
 Writes DIR/hoist.csv (t_s first; load and bottom block positive up, girder and drum axle
@@ -76,8 +77,11 @@ def run(args: argparse.Namespace) -> int:
     dt = args.sample_dt
     block = max(1, round(1.0 / dt))
     parts = []
-    if args.duration is not None:
-        parts.append(sim.advance(round(args.duration / dt), dt))
+    duration = args.duration
+    if duration is None and any(ph.end == 'never' for ph in scenario.phases):
+        duration = 10.0  # an open-ended scenario has no natural end
+    if duration is not None:
+        parts.append(sim.advance(round(duration / dt), dt))
     else:
         while sim.phase != 'idle' and sim.t_s < _MAX_SCENARIO_S:
             parts.append(sim.advance(block, dt))
