@@ -57,7 +57,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     ap.add_argument('--full', action='store_true', help='500 x 500 grid (Fig. 9)')
     ap.add_argument('--grid', default=None, help='NxM (default 100x100, or 500x500 with --full)')
-    ap.add_argument('--sample', type=int, default=2, help='solve_ivp points (default 2)')
+    ap.add_argument('--sample', type=int, default=6, help='solve_ivp points (default 6)')
     ap.add_argument('--rtol', type=float, default=1e-6, help='solve_ivp rtol (default 1e-6)')
     args = ap.parse_args()
     grid = args.grid or ('500x500' if args.full else '100x100')
