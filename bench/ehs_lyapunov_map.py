@@ -76,8 +76,9 @@ def main():
     print(f'batched engine: {n_le} x {n_om} = {n} points in {dt:.2f} s wall -> {rate:,.0f} '
           f'points/s (load after: {_load()})')
     # The machine is shared: CPU seconds show what two otherwise idle cores would do.
+    idle = 250_000 / n * cpu / os.cpu_count()
     print(f'  CPU time {cpu:.2f} s -> {n / cpu:,.0f} points per CPU-second; on '
-          f'{os.cpu_count()} idle cores 500 x 500 would take ~{250_000 / n * cpu / os.cpu_count():.1f} s')
+          f'{os.cpu_count()} idle cores 500 x 500 would take ~{idle:.1f} s')
     print(f'  projected 500 x 500 at this wall rate: {250_000 / rate:.1f} s; '
           f'chaotic fraction {np.mean(d["lyapunov_per_s"] > 0):.2f}')
     rng = np.random.default_rng(0)
