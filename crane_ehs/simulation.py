@@ -177,23 +177,6 @@ class RunSummary:
         ])
 
 
-class _Uptime:
-    """Integrates the time the sensor node's output is enabled."""
-
-    def __init__(self) -> None:
-        self.on_s = 0.0
-        self.total_s = 0.0
-
-    def add(self, dt_s: float, enabled: bool) -> None:
-        self.total_s += dt_s
-        if enabled:
-            self.on_s += dt_s
-
-    @property
-    def frac(self) -> float:
-        return self.on_s / self.total_s if self.total_s > 0 else 0.0
-
-
 # ------------------------------------------------------------------------------------------
 # Offline chain
 # ------------------------------------------------------------------------------------------
@@ -248,10 +231,10 @@ class OfflineRun:
             raise ValueError(msg)
         hook = JOINT_NAMES.index(cfg.sensor_node.hook_joint)
         enc = JointStateEncoder(JOINT_NAMES)
-        uptime = _Uptime()
         peak_w = 0.0
         e_prev = 0.0
         hook_v_prev = None
+        done_prev = 0
         next_batt = 0.0
         next_diag = cfg.sensor_node.diagnostics_period_s
         bag_dir = self.out_dir / 'bag'
@@ -275,24 +258,32 @@ class OfflineRun:
                 hook_v = s.joint_velocity[:, hook]
                 t_ns = np.round(s.t_s * 1e9).astype(np.int64)
                 sparse: list[tuple[int, str, Any]] = []   # (t_ns, topic, message)
-                for k in range(n):
-                    done = budget.step(dt, de[k] / dt)
-                    uptime.add(dt, budget.output_enabled)
+                r = budget.step_block(dt, de / dt)
+                done = np.diff(r['measurements_done'], prepend=done_prev)
+                done_prev = int(r['measurements_done'][-1])
+                hv = np.concatenate(([hook_v_prev if hook_v_prev is not None else hook_v[0]],
+                                     hook_v))
+                for k in np.flatnonzero(done).tolist():
+                    a = (hv[k + 1] - hv[k]) / dt
+                    sparse += [(int(t_ns[k]), '/crane/sensor_node/hook_acceleration',
+                                conversions.hook_imu(float(s.t_s[k]), a))] * int(done[k])
+                for k in range(n) if s.t_s[-1] >= min(next_batt, next_diag) else ():
                     tk = float(s.t_s[k])
-                    if done:
-                        hv_prev = hook_v[k - 1] if k else hook_v_prev
-                        a = (hook_v[k] - hv_prev) / dt if hv_prev is not None else 0.0
-                        sparse += [(int(t_ns[k]), '/crane/sensor_node/hook_acceleration',
-                                    conversions.hook_imu(tk, a))] * done
                     if tk >= next_batt:
                         sparse.append((int(t_ns[k]), '/crane/sensor_node/battery',
-                                       conversions.battery_from_budget(tk, budget,
-                                                                       cfg.sensor)))
+                                       conversions.battery_from_storage(
+                                           tk, cfg.sensor,
+                                           voltage_v=float(r['storage_voltage_v'][k]),
+                                           soc_frac=float(r['soc_frac'][k]),
+                                           charging=bool(r['charging'][k]),
+                                           output_enabled=bool(r['output_enabled'][k]),
+                                           v_max_v=budget.v_max_v)))
                         next_batt = tk + cfg.sensor_node.battery_period_s
                     if tk >= next_diag:
                         sparse.append((int(t_ns[k]), '/diagnostics', conversions.diagnostic_array(
-                            tk, [_budget_status(budget)])))
+                            tk, [_budget_status(r, k)])))
                         next_diag = tk + cfg.sensor_node.diagnostics_period_s
+                sparse.sort(key=lambda x: x[0])
                 hook_v_prev = float(hook_v[-1])
                 sel = slice((-done_n) % self.record_every, n, self.record_every)
                 ts = t_ns[sel].tolist()
@@ -316,28 +307,31 @@ class OfflineRun:
                 if self.progress:
                     self.progress(done_n * dt)
         wall = time.perf_counter() - wall0
-        return _summary('offline', cfg, wall, done_n, harvester.energy_j, peak_w, uptime,
-                        budget, 0, 0, bag_dir)
+        return _summary('offline', cfg, wall, done_n, harvester.energy_j, peak_w, budget, 0, 0,
+                        bag_dir)
 
 
-def _budget_status(budget: SensorNodeBudget) -> dict[str, Any]:
+def _budget_status(r: dict[str, np.ndarray], k: int) -> dict[str, Any]:
+    """The sensor node's diagnostics status from :meth:`SensorNodeBudget.step_block` output."""
+    on = bool(r['output_enabled'][k])
     return {
         'name': 'sensor_node: energy budget',
-        'level': 0 if budget.output_enabled else 1,
-        'message': 'powered' if budget.output_enabled else 'output disabled (low storage)',
-        'values': {'storage_voltage_v': budget.storage_voltage_v,
-                   'measurements_done': budget.measurements_done,
-                   'measurements_missed': budget.measurements_missed},
+        'level': 0 if on else 1,
+        'message': 'powered' if on else 'output disabled (low storage)',
+        'values': {'storage_voltage_v': float(r['storage_voltage_v'][k]),
+                   'measurements_done': int(r['measurements_done'][k]),
+                   'measurements_missed': int(r['measurements_missed'][k])},
     }
 
 
-def _summary(mode, cfg, wall, samples, energy_j, peak_w, uptime, budget, dropped, rejected,
+def _summary(mode, cfg, wall, samples, energy_j, peak_w, budget, dropped, rejected,
              bag_dir) -> RunSummary:
     dur = samples / cfg.hoist_node.publish_rate_hz
     return RunSummary(
         mode=mode, sim_duration_s=dur, wall_s=wall, samples=samples,
         energy_harvested_j=float(energy_j), mean_power_w=float(energy_j) / dur if dur else 0.0,
-        peak_power_w=peak_w, sensor_uptime_frac=uptime.frac,
+        peak_power_w=peak_w,
+        sensor_uptime_frac=min(budget.uptime_s / budget.t_s, 1.0) if budget.t_s > 0 else 0.0,
         measurements_done=int(budget.measurements_done),
         measurements_missed=int(budget.measurements_missed),
         storage_voltage_end_v=float(budget.storage_voltage_v), samples_dropped=dropped,
@@ -454,9 +448,7 @@ class GraphRun:
             for n in nodes:
                 ex.add_node(n)
             self._wait_matched(ex, hoist, ehs, sensor, recorder)
-            uptime = _Uptime()
             peak_w = 0.0
-            dt = hoist.dt_s
             wall0 = time.perf_counter()
             t_ns = [0]
             if recorder is not None:
@@ -487,7 +479,6 @@ class GraphRun:
                     if time.monotonic() > deadline:
                         break
                 peak_w = max(peak_w, ehs.harvester.power_w)
-                uptime.add(dt, sensor.budget.output_enabled)
                 if self.progress and target % 100 == 0:
                     self.progress(hoist.t_s)
             if recorder is not None:
@@ -495,8 +486,7 @@ class GraphRun:
             wall = time.perf_counter() - wall0
             dropped = hoist.published - ehs.gate.seen
             summary = _summary('graph', cfg, wall, hoist.published, ehs.harvester.energy_j,
-                               peak_w, uptime, sensor.budget, dropped, ehs.gate.rejected,
-                               bag_dir)
+                               peak_w, sensor.budget, dropped, ehs.gate.rejected, bag_dir)
         finally:
             for n in reversed(nodes):
                 finish = getattr(n, 'finish', None)

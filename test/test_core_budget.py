@@ -512,3 +512,23 @@ def test_config_yaml_loads_and_uses_decimal_points():
             assert all(isinstance(x, float) for x in value), name
     with open(CONFIG) as f:
         assert re.search(r'^sensor_node:\n  ros__parameters:\n    node:', f.read(), re.MULTILINE)
+
+
+def test_step_block_equals_step_by_step():
+    """The compiled block path is the per-step path (round-off apart), across block edges."""
+    from crane_ehs.core.budget import SensorNodeBudget, SensorNodeParams
+
+    p = SensorNodeParams().replace(**{'load.sample_period_s': 0.5})
+    a, b = SensorNodeBudget(p), SensorNodeBudget(p)
+    pw = np.random.default_rng(0).uniform(0.0, 80e-6, 5000)
+    done = np.cumsum([a.step(1e-3, x) for x in pw])
+    r1 = b.step_block(1e-3, pw[:1234])
+    r2 = b.step_block(1e-3, pw[1234:])
+    assert np.array_equal(np.concatenate([r1['measurements_done'], r2['measurements_done']]),
+                          done)
+    assert done[-1] >= 9
+    assert b.storage_voltage_v == pytest.approx(a.storage_voltage_v, rel=1e-12)
+    for k, v in a.ledger().items():
+        assert b.ledger()[k] == pytest.approx(v, rel=1e-9, abs=1e-15), k
+    with pytest.raises(ValueError, match=r'power_in_w\[1\] = -1.0'):
+        b.step_block(1e-3, np.array([0.0, -1.0]))

@@ -42,7 +42,10 @@ def _printable(c: int) -> bool:
             or 0x10000 <= c <= 0x10FFFF) and c not in (0x2028, 0x2029, 0xFEFF)
 
 
+@functools.lru_cache(maxsize=512)
 def _double_quoted(value: str) -> str:
+    # Cached: metadata.yaml is rewritten after every flushed chunk with the same long
+    # custom_data strings (the run's parameters), and escaping is per character.
     out = []
     for ch in value:
         c = ord(ch)

@@ -284,6 +284,49 @@ class SensorNodeBudget:
         return _k.advance(self._st, *self._args, float(dt_s), float(power_in_w),
                           float(input_voltage_v), True)
 
+    def step_block(self, dt_s: float, power_in_w: np.ndarray) -> dict[str, np.ndarray]:
+        """
+        Advance ``len(power_in_w)`` steps of ``dt_s`` each in one compiled call.
+
+        Equivalent to calling :meth:`step` once per element (``power_in_w[i]`` held over the
+        i-th step), for offline chains that would otherwise pay a Python call per sample.
+
+        Returns
+        -------
+        dict of ndarray, shape (n,)
+            After each step: ``measurements_done`` and ``measurements_missed`` (cumulative,
+            int), ``output_enabled`` (bool), ``storage_voltage_v`` [V], ``soc_frac`` [0–1],
+            ``charging`` (bool).
+        """
+        p = np.ascontiguousarray(power_in_w, dtype=np.float64)
+        if p.ndim != 1:
+            msg = f'power_in_w must be 1-D, got shape {p.shape}'
+            raise ValueError(msg)
+        if not (dt_s > 0.0 and math.isfinite(dt_s)):
+            msg = f'dt_s = {dt_s!r} must be finite and > 0 [s]'
+            raise ValueError(msg)
+        if p.size and not (np.all(np.isfinite(p)) and p.min() >= 0.0):
+            i = int(np.flatnonzero(~np.isfinite(p) | (p < 0.0))[0])
+            msg = f'power_in_w[{i}] = {float(p[i])!r} must be finite and >= 0 [W]'
+            raise ValueError(msg)
+        n = p.size
+        t = self.t_s + dt_s * np.arange(n + 1)
+        pe = np.append(p, 0.0)
+        vin = np.zeros(n + 1)
+        out_v = np.empty(n + 1)
+        out_soc = np.empty(n + 1)
+        out_en = np.empty(n + 1, dtype=np.bool_)
+        out_state = np.empty(n + 1, dtype=np.int8)
+        out_done = np.empty(n + 1, dtype=np.int64)
+        out_missed = np.empty(n + 1, dtype=np.int64)
+        out_charging = np.empty(n + 1, dtype=np.bool_)
+        out_led = np.empty((2, 8))
+        _k.run_trace(self._st, *self._args, t, pe, vin, False, out_v, out_soc, out_en,
+                     out_state, out_done, out_missed, out_charging, n + 1, out_led)
+        return {'measurements_done': out_done[1:], 'measurements_missed': out_missed[1:],
+                'output_enabled': out_en[1:], 'storage_voltage_v': out_v[1:],
+                'soc_frac': out_soc[1:], 'charging': out_charging[1:]}
+
     # -- state --------------------------------------------------------------------------
     @property
     def t_s(self) -> float:
