@@ -81,7 +81,7 @@
       structure:
         # reduced girder mass with winch trolley m_1, Table 4 [kg]; allowed (0, inf)
         m_girder_kg: 5500.0
-        # load mass m_2, Table 4 [kg]; allowed (0, inf)
+        # load mass m_2, Table 4 (the published 0.208 m/s and 1.47 1/s are for the rated 5000 kg: MODEL_NOTES item 11) [kg]; allowed (0, inf)
         m_load_kg: 1850.0
         # rope-drum mass m_3, Table 4 [kg]; allowed (0, inf)
         m_drum_kg: 280.0
@@ -89,7 +89,7 @@
         m_bottom_block_kg: 30.0
         # doubled bottom-pulley inertia J_4, Table 4 [kg m^2]; allowed (0, inf)
         j_sheave_kg_m2: 0.3
-        # bottom-pulley bearing damping (not in the paper: 0); about 0.5 stops the free spin of the unloaded sheave after set-down [N m s/rad]; allowed [0, inf)
+        # bottom-pulley bearing damping (not in the paper: 0); about 2 stops the free spin of the unloaded sheave after set-down [N m s/rad]; allowed [0, inf)
         b_sheave_n_m_s_per_rad: 0.0
         # girder stiffness c_1, Table 4 [N/m]; allowed (0, inf)
         c_girder_n_per_m: 4600000.0
@@ -266,3 +266,45 @@
         adapt_v_high_v: 3.8
       # longest internal integration interval (voltage-dependent terms are frozen over it) [s]; allowed (0, inf)
       max_substep_s: 1.0
+
+/**/recorder:
+  ros__parameters:
+    # bag directory to create (must not exist or be empty); empty: rosbag2_<date>-<time> in the working directory, as ros2 bag record names it [path]; allowed any
+    output: ''
+    # also record every topic whose full name matches this Python regular expression (re.fullmatch) [regex]; allowed any
+    topic_regex: ''
+    # MCAP chunk compression; allowed {'zstd', 'lz4', 'none'}
+    compression: 'zstd'
+    # longest span of log time in one chunk, and the wall-clock flush period: at most this much is lost on a crash [s]; allowed (0, 3600]
+    chunk_interval_s: 1.0
+    # period of the graph scan for new topics [s]; allowed (0, 3600]
+    rescan_period_s: 1.0
+    # subscription history depth (keep-last); allowed [1, 1e+06]
+    queue_depth: 1000
+
+/**/replay:
+  ros__parameters:
+    # bag directory or .mcap file to play [path]; allowed any
+    bag: ''
+    # playback speed factor (2.0: twice as fast); allowed (0, 1e+06]
+    rate: 1.0
+    # start over at the end; allowed any
+    loop: false
+    # skip messages logged earlier than this after the bag start [s]; allowed [0, inf)
+    start_s: 0.0
+    # stop after messages logged this long after the bag start; negative: play to the end [s]; allowed any
+    end_s: -1.0
+    # publish /clock from the log time; allowed any
+    publish_clock: true
+    # where the log time is published [topic]; allowed any
+    clock_topic: '/clock'
+    # start playing at construction (else call start()); allowed any
+    autostart: true
+    # wall time to wait before the first message [s]; allowed [0, inf)
+    delay_s: 0.0
+    # before starting, wait until every replayed topic has a subscriber, at most this long (0: do not wait); then delay_s applies [s]; allowed [0, inf)
+    wait_for_subscribers_s: 0.0
+    # publisher history depth (keep-last); allowed [1, 1e+06]
+    queue_depth: 1000
+    # period of the pacing timer [s]; allowed [1e-05, 1]
+    tick_s: 0.001
