@@ -129,6 +129,20 @@ def test_energy_never_created_without_forcing(x0, v0, u0):
     assert np.all(np.diff(r['energy_j']) >= 0.0)
 
 
+@settings(max_examples=20, deadline=None)
+@given(st.floats(0.0, 3.0), st.floats(-2.0, 2.0), st.floats(0.0, 2.0), st.floats(0.5, 20.0),
+       st.floats(2e-4, 2e-2), st.floats(0.005, 0.15))
+def test_voltage_stays_finite_and_energy_grows_for_any_sheave_motion(w0, alpha, amp, nu, dt,
+                                                                    le):
+    t = np.arange(0.0, 2.0, dt)
+    rate = w0 + alpha * t + amp * np.sin(nu * t)
+    angle = w0 * t + 0.5 * alpha * t * t + amp / nu * (1.0 - np.cos(nu * t))
+    r = harvest_trajectory(t, angle, rate, EhsParams(l_e_m=le))
+    assert all(np.all(np.isfinite(v)) for v in r.values())
+    assert np.all(np.diff(r['energy_j']) >= 0.0)
+    np.testing.assert_allclose(r['power_w'], r['voltage_v'] ** 2 / RZ, rtol=1e-12)
+
+
 def test_base_acceleration_is_second_derivative_of_eq12():
     """Chain rule incl. the phi'' term, against finite differences of q_e(phi5(t))."""
     p = EhsParams(l_e_m=0.035)
@@ -229,6 +243,11 @@ def test_bad_samples_raise_and_leave_state_untouched():
     with pytest.raises(ValueError, match='at index 2'):
         h.push_block(np.array([0.002, 0.003, 0.003]), np.zeros(3), np.zeros(3))
     assert h.t_s == 0.003  # the good samples of the block were taken
+    with pytest.raises(ValueError, match='more than 10000000 sub-steps'):
+        h.push(1e5, 1.0, 1.0)  # a gap of a day without resync(): refused, not hours of work
+    with pytest.raises(ValueError, match='more than 10000000 sub-steps'):
+        h.push(0.004, 0.004, 1e12)  # a garbage rate
+    assert h.t_s == 0.003
     with pytest.raises(ValueError, match='1-D of one length'):
         h.push_block(np.zeros(3), np.zeros(2), np.zeros(3))
     h2 = HarvesterStream(P)

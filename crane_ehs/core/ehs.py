@@ -312,6 +312,8 @@ _ERRORS = {
     _k.ERR_NONFINITE: 'non-finite sample',
     _k.ERR_TIME: 'sample time not after the previous sample',
     _k.ERR_STATE: 'integration diverged (non-finite beam state)',
+    _k.ERR_SPAN: (f'interval needs more than {_k.MAX_SUBSTEPS} sub-steps (a data gap? call '
+                  'resync() first)'),
 }
 
 

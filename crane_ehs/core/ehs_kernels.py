@@ -72,6 +72,11 @@ OK = 0
 ERR_NONFINITE = 1
 ERR_TIME = 2
 ERR_STATE = 3
+ERR_SPAN = 4        # the interval would need more than MAX_SUBSTEPS sub-steps
+
+# More sub-steps than this for one sample interval means a data gap or a garbage rate, not a
+# motion to integrate (1e7 sub-steps of 1 ms are ~3 hours of sheave motion).
+MAX_SUBSTEPS = 10_000_000
 
 
 @numba.njit(cache=True, inline='always', fastmath=_FM)
@@ -210,6 +215,8 @@ def _interval(c, t0, a0, r0, x, v, u, e, cb, sb, count, t1, a1, r1):
     if need_t <= 1.000001 and need_a <= 1.000001:
         n = 1
     else:
+        if max(need_t, need_a) > MAX_SUBSTEPS:
+            return ERR_SPAN, x, v, u, e, cb, sb, count
         n = max(math.ceil(need_t - 1e-6), math.ceil(need_a - 1e-6), 1)
     r0h = r0 * h
     r1h = r1 * h
@@ -363,7 +370,8 @@ def advance(c, st, t1, a1, r1):
     -------
     int
         ``OK``, ``ERR_NONFINITE`` (an input is NaN/inf), ``ERR_TIME`` (t1 not after the
-        previous sample) or ``ERR_STATE`` (the integration diverged; state left unchanged).
+        previous sample), ``ERR_SPAN`` (more than ``MAX_SUBSTEPS`` sub-steps needed) or
+        ``ERR_STATE`` (the integration diverged). On an error the state is left unchanged.
     """
     buf = np.empty(7)
     buf[0] = t1
