@@ -25,20 +25,11 @@ from crane_ehs.bag import BagReader
 from crane_ehs.bag.definitions import type_hash
 from crane_ehs.nodes._params import ConfigError
 from crane_ehs.nodes.recorder import RecorderNode
-from crane_ehs.testing import Graph, make_node
+from crane_ehs.testing import make_node
 
 
 def _ns() -> str:
     return '/t' + uuid.uuid4().hex[:8]
-
-
-@pytest.fixture
-def graph():
-    g = Graph()
-    try:
-        yield g
-    finally:
-        g.close()
 
 
 def test_records_selected_topics_with_matched_qos(graph, tmp_path):

@@ -20,7 +20,7 @@ from std_msgs.msg import Float64
 from crane_ehs.bag import BagWriter
 from crane_ehs.nodes._params import ConfigError
 from crane_ehs.nodes.replay import ReplayNode
-from crane_ehs.testing import Graph, make_node
+from crane_ehs.testing import make_node
 
 T0 = 5 * 10**9
 DT = 20_000_000  # 20 ms between samples
@@ -41,15 +41,6 @@ def bag(tmp_path_factory):
                                                             position=[0.1 * i]), t)
             w.write_message('/src/ehs/power', Float64(data=1e-6 * i), t + DT // 2)
     return path
-
-
-@pytest.fixture
-def graph():
-    g = Graph()
-    try:
-        yield g
-    finally:
-        g.close()
 
 
 class FakeClock:

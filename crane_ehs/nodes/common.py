@@ -63,19 +63,21 @@ class DiagnosticsTimer:
         self._pub.publish(conversions.diagnostic_array(t_s, [self._status()]))
 
 
-def run_node(factory: Callable[..., Node], args: list[str] | None = None) -> int:
+def run_node(factory: Callable[..., Node], args: list[str] | None = None, *,
+             spin: Callable[[Node], None] | None = None) -> int:
     """
     The standard ``main()``: init, build, spin, clean shutdown on Ctrl-C.
 
     A configuration error ends start-up with the message (naming parameter, value and range)
-    and exit status 2 instead of a traceback.
+    and exit status 2 instead of a traceback. ``spin`` defaults to ``rclpy.spin``; a node that
+    finishes by itself (replay) passes its own.
     """
     rclpy.init(args=args)
     node = None
     status = 0
     try:
         node = factory()
-        rclpy.spin(node)
+        (spin or rclpy.spin)(node)
     except ConfigError as exc:
         print(f'[FATAL] {exc}', file=sys.stderr)
         status = 2

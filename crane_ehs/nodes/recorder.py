@@ -37,10 +37,8 @@ import json
 import re
 from typing import Any
 
-import rclpy
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -48,6 +46,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from crane_ehs.bag import BagError, BagWriter, message_class
 from crane_ehs.core.params import Params, param
 from crane_ehs.nodes._params import ConfigError, declare_params
+from crane_ehs.nodes.common import run_node
 
 __all__ = ['RecorderNode', 'RecorderParams', 'main']
 
@@ -293,23 +292,7 @@ class RecorderNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Entry point ``recorder``: record until Ctrl-C or SIGTERM, then finalize the bag."""
-    import sys
-
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = RecorderNode()
-        rclpy.spin(node)
-    except ConfigError as exc:
-        print(f'[FATAL] {exc}', file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(RecorderNode, args)
 
 
 if __name__ == '__main__':

@@ -23,14 +23,12 @@ once subscribers are matched). :attr:`ReplayNode.done` turns true at the end (ne
 from __future__ import annotations
 
 import dataclasses
-import sys
 from typing import Any
 
 import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -40,6 +38,7 @@ from crane_ehs.bag import BagError, BagReader, message_class
 from crane_ehs.bag.replay import ReplayScheduler, parse_remaps
 from crane_ehs.core.params import Params, param
 from crane_ehs.nodes._params import ConfigError, declare_params
+from crane_ehs.nodes.common import run_node
 
 __all__ = ['ReplayNode', 'ReplayParams', 'main']
 
@@ -214,21 +213,7 @@ def spin_until_done(node: ReplayNode, executor: Any = None) -> None:
 
 def main(args: list[str] | None = None) -> int:
     """Entry point ``replay``: play the bag given by the ``bag`` parameter, then exit."""
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = ReplayNode()
-        spin_until_done(node)
-    except ConfigError as exc:
-        print(f'[FATAL] {exc}', file=sys.stderr)
-        return 2
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(ReplayNode, args, spin=spin_until_done)
 
 
 if __name__ == '__main__':
