@@ -25,3 +25,11 @@ def test_local_cluster_equals_local_threads():
         np.testing.assert_array_equal(by_address[key], local[key], err_msg=key)
     # Chaotic and periodic points both present: equality is not trivially about fixed points.
     assert (local['lyapunov_per_s'] > 0).any() and (local['lyapunov_per_s'] < 0).any()
+
+
+def test_unreachable_scheduler_is_a_clear_value_error():
+    import dask
+
+    with dask.config.set({'distributed.comm.timeouts.connect': '1s'}), \
+            pytest.raises(ValueError, match="scheduler = 'tcp://127.0.0.1:9': cannot reach"):
+        sweep_points([0.01], [1.0], scheduler='tcp://127.0.0.1:9')

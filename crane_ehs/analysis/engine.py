@@ -66,7 +66,7 @@ class SweepSettings(Params):
     benettin_eps_m: float = param(1e-5, 'm', 'initial separation of the Benettin method '
                                   '(paper: 1e-5)', low=0.0, low_open=True, high=1e-2)
     poincare_tol_frac: float = param(1e-3, '', 'Poincare points closer than this fraction of '
-                                     'the orbit (peak abs(x), and peak abs(x) omega for x\') '
+                                     'the orbit (peak abs(x), and peak abs(x) omega for dx/dt) '
                                      'count as one',
                                      low=0.0, low_open=True, high=0.5)
     poincare_cap: int = param(64, 'points', 'cap on the distinct Poincare point count '
@@ -226,7 +226,12 @@ def _run_blocks(p, s, le, om, n_keep, blocks, out, scheduler, workers, bar) -> N
             raise ValueError(msg)
         from distributed import Client
 
-        with Client(scheduler) as client:
+        try:
+            client = Client(scheduler)
+        except OSError as exc:
+            msg = f'scheduler = {scheduler!r}: cannot reach the Dask scheduler ({exc})'
+            raise ValueError(msg) from None
+        with client:
             _run_dask(client, p, s, le, om, n_keep, blocks, out, bar)
         return
     if scheduler is not None and not isinstance(scheduler, str):
