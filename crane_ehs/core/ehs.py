@@ -304,8 +304,8 @@ def kernel_coefficients(params: EhsParams, max_substep_s: float,
 
 
 #: Default largest RK4 sub-step [s]: one sub-step per sample at 1 kHz. On periodic orbits
-#: U_rms changes by < 1e-7 relative between 2 ms, 1 ms and 0.1 ms (docs/ehs.md); the
-#: stiffest linearisation on large inter-well orbits is ~300 rad/s, so omega*dt <= 0.3.
+#: U_rms changes by < 3e-8 relative between 1 ms and 0.1 ms (docs/ehs.md); the stiffest
+#: linearisation on large inter-well orbits is ~300 rad/s, so omega*dt <= 0.3.
 DEFAULT_MAX_SUBSTEP_S = 1e-3
 
 _ERRORS = {
