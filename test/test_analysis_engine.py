@@ -136,6 +136,10 @@ def test_bad_inputs_name_the_parameter():
         SweepSettings(lyapunov='qr')
     with pytest.raises(ValueError, match=r'steps_per_period = 4 is out of range'):
         SweepSettings(steps_per_period=4)
+    with pytest.raises(ValueError, match=r'diverged at 1 of 2 points, first at l_e_m = 0.0001'):
+        sweep_points([0.01, 0.0001], [1.0, 300.0],
+                     settings=SweepSettings(transient_periods=5, average_periods=5,
+                                            steps_per_period=20))
     with pytest.raises(ValueError, match="scheduler = 'gpu' is not allowed"):
         sweep_points([0.01], [1.0], scheduler='gpu')
 

@@ -13,9 +13,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use('Agg')
+from matplotlib.colors import TwoSlopeNorm
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.colors import TwoSlopeNorm
 
 __all__ = ['plot_bifurcation', 'plot_lyapunov_map', 'plot_portrait', 'plot_rms',
            'plot_rms_map']

@@ -204,6 +204,14 @@ def sweep_points(l_e_m, omega_w_rad_per_s, params: EhsParams | None = None,
             _run_blocks(p, s, le, om, n_keep, blocks, out, scheduler, workers, bar)
     finally:
         bar.close()
+    bad = ~np.isfinite(out[:, 0])
+    if bad.any():
+        i = int(np.argmax(bad))
+        msg = (f'integration diverged at {int(bad.sum())} of {n} points, first at l_e_m = '
+               f'{float(le[i])!r}, omega_w_rad_per_s = {float(ow[i])!r}: the fixed step does '
+               f'not resolve this forcing; raise steps_per_period (now {s.steps_per_period}) '
+               'or reduce the excitation')
+        raise ValueError(msg)
     res = {
         'l_e_m': le,
         'omega_w_rad_per_s': ow,

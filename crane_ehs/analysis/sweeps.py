@@ -8,9 +8,9 @@ files), so the command line, notebooks and tests share one vocabulary.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 import csv
 import math
-from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 

@@ -1,4 +1,5 @@
-"""Constant-speed M-EHS sweeps: RMS curves, bifurcation diagrams, Lyapunov maps, portraits.
+"""
+Constant-speed M-EHS sweeps: RMS curves, bifurcation diagrams, Lyapunov maps, portraits.
 
 Sub-commands (each writes data and PNG figures under --out):
 
@@ -22,8 +23,8 @@ Examples:
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
+import time
 
 import numpy as np
 

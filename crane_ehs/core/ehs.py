@@ -1,4 +1,4 @@
-"""
+r"""
 The M-EHS harvester: bistable piezo beam driven by a crank-crosshead on the bottom sheave.
 
 This module owns the harvester physics of the paper's Section 2.2 (Eq. 11-15, Table 5) with
@@ -11,9 +11,9 @@ Mechanism (symbols as in the code)::
 
        sheave R4 (phi4)          crank R5 (phi5 = i_wh phi4)      housing moves q_e(phi5)
           ___                        o--.                      ||====[magnet]  <- beam tip
-         /   \\  gear i_wh = R4/R5    \\  \\ R5   arm l_e        ||      m_h, x = q_h - q_e
+         /   \  gear i_wh = R4/R5    \  \ R5   arm l_e        ||      m_h, x = q_h - q_e
         |  o  |-------------------- o   '----[crosshead]-----||====[magnet]
-         \\___/                                                  piezo: k_P, C_P -> R_Z
+         \___/                                                  piezo: k_P, C_P -> R_Z
 
 Equations (x = q_h - q_e, MODEL_NOTES 12-13)::
 
@@ -112,17 +112,17 @@ class EhsParams(Params):
 
     @property
     def sigma(self) -> float:
-        """sigma = k_P / m_h [m/(V s^2)]."""
+        """Coupling coefficient sigma = k_P / m_h [m/(V s^2)]."""
         return self.k_p_n_per_v / self.m_h_kg
 
     @property
     def psi_per_s(self) -> float:
-        """psi = 1 / (C_P R_Z) [1/s]."""
+        """Circuit rate psi = 1 / (C_P R_Z) [1/s]."""
         return 1.0 / (self.c_p_f * self.r_z_ohm)
 
     @property
     def mu_v_per_m(self) -> float:
-        """mu = k_P / C_P [V/m]."""
+        """Coupling coefficient mu = k_P / C_P [V/m]."""
         return self.k_p_n_per_v / self.c_p_f
 
 
@@ -153,9 +153,7 @@ def potential_energy_j(x_m, params: EhsParams | None = None):
 
 
 def magnet_force_n(x_m, params: EhsParams | None = None):
-    """
-    Magnet force F_m = c_h1 x + c_h2 x^3 + c_h3 x^5 [N], Eq. 13 (x [m], any shape).
-    """
+    """Magnet force F_m = c_h1 x + c_h2 x^3 + c_h3 x^5 [N], Eq. 13 (x [m], any shape)."""
     p = params or EhsParams()
     x = np.asarray(x_m, dtype=float)
     x2 = x * x

@@ -1,4 +1,4 @@
-"""
+r"""
 Compiled kernels of the streaming M-EHS integrator (used by :mod:`crane_ehs.core.ehs`).
 
 This module owns the numba code that advances the harvester state between two bottom-sheave
@@ -7,8 +7,8 @@ acceleration and the classical RK4 sub-steps of
 
 .. math::
 
-    \\ddot x + 2h\\dot x + \\omega_0^2 x + \\sigma u + \\chi(x) = -\\ddot q_e, \\qquad
-    \\dot u = \\mu \\dot x - \\psi u, \\qquad \\dot E = u^2 / R_Z .
+    \ddot x + 2h\dot x + \omega_0^2 x + \sigma u + \chi(x) = -\ddot q_e, \qquad
+    \dot u = \mu \dot x - \psi u, \qquad \dot E = u^2 / R_Z .
 
 Everything is packed in two flat float64 arrays so that one push costs one compiled call:
 
