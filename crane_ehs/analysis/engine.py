@@ -51,7 +51,7 @@ class SweepSettings(Params):
 
     The defaults discard 200 excitation periods from rest and average over the next 200,
     with 100 RK4 steps per period: on periodic orbits across omega = 5-30 rad/s this matches
-    DOP853 at rtol 1e-10 to ~1e-4 in U_rms (test_analysis_engine.py).
+    DOP853 (rtol 1e-9 to 1e-10) to ~1e-4 in U_rms (test_analysis_engine.py requires 1e-3).
     """
 
     transient_periods: int = param(200, 'periods', 'excitation periods discarded from rest',
