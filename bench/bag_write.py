@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import argparse
 import os
+from pathlib import Path
 import tempfile
 import time
-from pathlib import Path
 
 
 def _payloads() -> list[tuple[str, bytes]]:

@@ -46,7 +46,7 @@ def bare_chain(n: int, executor: str) -> float:
         from rclpy.executors import SingleThreadedExecutor
         ex = SingleThreadedExecutor(context=ctx)
     q = coupling_qos()
-    kw = dict(context=ctx, namespace='/crane')
+    kw = {'context': ctx, 'namespace': '/crane'}
     hoist, ehs, sensor, rec = (Node(x, **kw) for x in ('hoist', 'ehs', 'sensor', 'rec'))
     pj = hoist.create_publisher(JointState, 'joint_states', q)
     pc = hoist.create_publisher(Clock, '/clock', 10)
@@ -112,29 +112,41 @@ def main() -> None:
     ap.add_argument('--executor', choices=('events', 'single'), default='events')
     ap.add_argument('--offline-s', type=float, default=600.0,
                     help='sim seconds for the offline chain')
+    ap.add_argument('--repeat', type=int, default=3, help='interleaved repeats (best taken)')
     a = ap.parse_args()
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     from crane_ehs.simulation import ChainConfig, GraphRun, OfflineRun
 
     n = int(round(a.sim_s * 1000))
     print(f'load average before: {os.getloadavg()[0]:.2f} (2 cores)')
-    bare = bare_chain(n, a.executor)
-    print(f'bare middleware chain ({a.executor} executor): {bare:8.0f} steps/s '
-          f'({1e6 / bare:.0f} us/step)')
     cfg = ChainConfig.load(duration_s=a.sim_s)
-    with tempfile.TemporaryDirectory() as d:
-        r = GraphRun(cfg, d, executor=a.executor).run()
-    sim_rate = r.samples / r.wall_s
-    print(f'crane-ehs simulate (graph):         {sim_rate:8.0f} steps/s '
-          f'({1e6 / sim_rate:.0f} us/step), {r.real_time_factor:.2f}x real time, '
-          f'{r.samples_dropped} coupling samples dropped')
-    print(f'simulate / bare time ratio: {bare / sim_rate:.2f} (target <= 1.5); '
-          f'real-time factor {r.real_time_factor:.2f} (target >= 3)')
+    bare, sim, rtf, dropped = [], [], [], 0
+    # Interleaved repeats: both see the same machine state; the best of each is reported
+    # (the machine is shared, so the minimum time is the least disturbed measurement).
+    for _ in range(a.repeat):
+        bare.append(bare_chain(n, a.executor))
+        with tempfile.TemporaryDirectory() as d:
+            r = GraphRun(cfg, d, executor=a.executor).run()
+        sim.append(r.samples / r.wall_s)
+        rtf.append(r.real_time_factor)
+        dropped += r.samples_dropped
+    b, g = max(bare), max(sim)
+    print(f'bare middleware chain ({a.executor} executor): best {b:8.0f} steps/s '
+          f'({1e6 / b:.0f} us/step); all: {", ".join(f"{x:.0f}" for x in bare)}')
+    print(f'crane-ehs simulate (graph):         best {g:8.0f} steps/s '
+          f'({1e6 / g:.0f} us/step); all: {", ".join(f"{x:.0f}" for x in sim)}')
+    print(f'simulate / bare time ratio: {b / g:.2f} (target <= 1.5); real-time factor '
+          f'{max(rtf):.2f} (target >= 3); coupling samples dropped: {dropped}')
     cfg = ChainConfig.load(duration_s=a.offline_s)
-    with tempfile.TemporaryDirectory() as d:
-        r = OfflineRun(cfg, d).run()
-    print(f'offline chain: {r.sim_duration_s:.0f} sim s in {r.wall_s:.2f} s wall = '
-          f'{r.real_time_factor:.0f}x real time (target >= 100), bag at 100 Hz')
+    best = None
+    for _ in range(a.repeat):
+        with tempfile.TemporaryDirectory() as d:
+            r = OfflineRun(cfg, d).run()
+        best = r if best is None or r.wall_s < best.wall_s else best
+    r = best
+    print(f'offline chain (best of {a.repeat}): {r.sim_duration_s:.0f} sim s in '
+          f'{r.wall_s:.2f} s wall = {r.real_time_factor:.0f}x real time (target >= 100), '
+          'bag at 100 Hz')
     print(f'load average after: {os.getloadavg()[0]:.2f}')
 
 

@@ -29,14 +29,14 @@ from scipy.integrate import solve_ivp
 from crane_ehs.core import hoist_kernel as hk
 from crane_ehs.core.hoist import HoistParams, HoistSimulator, make_rhs
 
-_COMPILE_PROBE = '''
+_COMPILE_PROBE = """
 import time
 t0 = time.perf_counter()
 from crane_ehs.core.hoist import HoistSimulator
 sim = HoistSimulator()
 sim.advance(1, 1e-3)
 print(time.perf_counter() - t0)
-'''
+"""
 
 
 def _compile_seconds(cache_dir: str) -> float:

@@ -38,7 +38,8 @@ from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Float64
 
 __all__ = [
-    'battery_from_budget', 'battery_from_storage', 'battery_state', 'clock', 'diagnostic_array', 'float64', 'hook_imu', 'joint_state',
+    'battery_from_budget', 'battery_from_storage', 'battery_state', 'clock', 'diagnostic_array',
+    'float64', 'hook_imu', 'joint_state',
     'JointStateBuilder', 'stamp_to_s', 'time_from_s', 'time_from_ns', 'joint_sample',
 ]
 

@@ -14,8 +14,8 @@ from __future__ import annotations
 import argparse
 import importlib
 import math
-import sys
 from pathlib import Path
+import sys
 
 from crane_ehs.core.params import describe
 
@@ -152,7 +152,7 @@ def params_file() -> str:
         '# crane_ehs: parameters of hoist_node, ehs_node and sensor_node (ROS 2 parameter file).',
         '# Generated from the parameter dataclasses by `python -m crane_ehs.docgen --config '
         'config/crane.yaml`;',
-        '# every value is the documented default (the paper\'s tables for the physics).',
+        "# every value is the documented default (the paper's tables for the physics).",
         '#   ros2 run crane_ehs <node> --ros-args --params-file <share>/config/crane.yaml',
         '#   crane-ehs simulate --config FILE   (a copy of this file, edited)',
     ]

@@ -9,8 +9,8 @@ the source tree next to this package (editable installs and plain checkouts).
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
+import sys
 
 __all__ = ['config_file', 'share_dirs']
 

@@ -23,8 +23,8 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import time
 from pathlib import Path
+import time
 from typing import Any, Callable
 
 import numpy as np
@@ -33,7 +33,7 @@ from crane_ehs import __version__
 from crane_ehs.core.budget import SensorNodeBudget, SensorNodeParams
 from crane_ehs.core.cycle import Scenario
 from crane_ehs.core.ehs import EhsParams, HarvesterStream
-from crane_ehs.core.hoist import HoistParams, HoistSimulator, JOINT_NAMES
+from crane_ehs.core.hoist import JOINT_NAMES, HoistParams, HoistSimulator
 from crane_ehs.core.params import Params
 from crane_ehs.nodes.config import EhsNodeConfig, HoistNodeConfig, SensorNodeConfig
 from crane_ehs.resources import config_file
@@ -79,7 +79,7 @@ class ChainConfig:
     @classmethod
     def load(cls, path: str | Path | None = None, *, scenario: str | Path | None = None,
              duration_s: float | None = None) -> ChainConfig:
-        """Parse ``path`` (default ``config/crane.yaml``), optionally overriding scenario/duration."""
+        """Parse ``path`` (default ``config/crane.yaml``); override scenario and duration."""
         path = Path(path) if path else config_file('crane.yaml')
         if not path.is_file():
             msg = f'config file {path} does not exist'
@@ -405,10 +405,10 @@ class GraphRun:
         from rclpy.context import Context
         from rclpy.parameter import Parameter
 
+        from crane_ehs.nodes.common import isolated_domain_id
         from crane_ehs.nodes.ehs_node import EhsNode
         from crane_ehs.nodes.hoist_node import HoistNode
         from crane_ehs.nodes.sensor_node import SensorNode
-        from crane_ehs.nodes.common import isolated_domain_id
 
         cfg = self.config
         ctx = Context()
@@ -422,8 +422,8 @@ class GraphRun:
             from rclpy.executors import SingleThreadedExecutor
 
             ex = SingleThreadedExecutor(context=ctx)
-        common = dict(context=ctx, namespace=NAMESPACE, use_global_arguments=False,
-                      cli_args=['--ros-args', '--params-file', str(cfg.path)])
+        common = {'context': ctx, 'namespace': NAMESPACE, 'use_global_arguments': False,
+                  'cli_args': ['--ros-args', '--params-file', str(cfg.path)]}
         nodes = []
         bag_dir = self.out_dir / 'bag'
         try:
@@ -465,7 +465,7 @@ class GraphRun:
                 t_ns[0] = round(hoist.t_s * 1e9)
                 deadline = time.monotonic() + self.timeout_s
 
-                def caught_up() -> bool:
+                def caught_up(target: int = target) -> bool:
                     if ehs.gate.seen < target or sensor.samples_seen < target:
                         return False
                     if recorder is None:

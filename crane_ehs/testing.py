@@ -25,8 +25,8 @@ process id when ``ROS_DOMAIN_ID`` is unset.
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
+import time
 from typing import Any, Callable, Iterable, TypeVar
 
 import rclpy

@@ -6,8 +6,8 @@ load height), from crane_ehs's hoist model with the default parameters.
     python examples/make_telemetry.py [OUT.csv]
 """
 
-import sys
 from pathlib import Path
+import sys
 
 import numpy as np
 

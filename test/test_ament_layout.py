@@ -6,13 +6,13 @@ and the parameter files in ``share/crane_ehs/config``. One executable is started
 """
 
 import os
+from pathlib import Path
 import shutil
 import signal
 import subprocess
 import sys
 import time
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import pytest
 

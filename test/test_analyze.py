@@ -37,7 +37,7 @@ def test_mapping_units_against_analytic_signals():
                                 mapping=MotionMapping(kind='hook_speed'))
     np.testing.assert_allclose(rat, W, rtol=1e-12)
     np.testing.assert_allclose(ang, W * (t - t[0]), rtol=1e-9, atol=1e-12)
-    with pytest.raises(ValueError, match="needs the speed signal"):
+    with pytest.raises(ValueError, match='needs the speed signal'):
         sheave_motion(t, a, mapping=MotionMapping(kind='speed'))
     with pytest.raises(ValueError, match='scale = 0.0 is not allowed'):
         MotionMapping(scale=0.0)

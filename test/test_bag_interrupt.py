@@ -7,12 +7,12 @@ damaged files give a BagError that names the file and the problem.
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import select
 import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 import yaml
@@ -25,7 +25,7 @@ from crane_ehs.bag import BagError, BagReader, BagWarning, BagWriter
 # prints the number of messages safely flushed each time a chunk is closed. Signals set a flag
 # that ends the loop between writes, as rclpy's handlers do for the recorder node; 'int' then
 # leaves the with-block (close), 'term' just returns and leaves closing to atexit.
-WRITER = r'''
+WRITER = r"""
 import signal, sys
 from crane_ehs.bag import BagWriter
 from rclpy.serialization import serialize_message
@@ -51,7 +51,7 @@ if mode == 'int':
         loop()
 else:
     loop()
-'''
+"""
 
 
 def _start(mode: str, path: Path) -> subprocess.Popen:

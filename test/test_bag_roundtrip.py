@@ -6,14 +6,14 @@ readers (rosbags, mcap-ros2-support, the raw mcap reader) and against rosbag2's 
 from __future__ import annotations
 
 import json
+from pathlib import Path
 import re
 import sys
-from pathlib import Path
 
-import pytest
-import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+import pytest
+import yaml
 
 pytest.importorskip('rclpy')
 from rclpy.serialization import serialize_message

@@ -5,10 +5,10 @@ import re
 
 import numpy as np
 import pytest
-import yaml
 from scipy.integrate import quad, solve_ivp
 from scipy.interpolate import RegularGridInterpolator
 from scipy.optimize import brentq
+import yaml
 
 from crane_ehs.core import budget_kernel as kern
 from crane_ehs.core.budget import (

@@ -1,9 +1,9 @@
 """Sensor-node energy budget: properties over random traces and admissible node designs."""
 
-import numpy as np
-import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+import numpy as np
+import pytest
 
 from crane_ehs.core.budget import (
     LEDGER_KEYS,

@@ -2,10 +2,10 @@
 
 import math
 
-import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st_
+import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 
 from crane_ehs.core import hoist_kernel as hk

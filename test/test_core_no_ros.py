@@ -3,7 +3,7 @@
 import subprocess
 import sys
 
-PROBE = r'''
+PROBE = r"""
 import importlib, importlib.abc, pkgutil, sys
 
 class Block(importlib.abc.MetaPathFinder):
@@ -22,7 +22,7 @@ for n in names:
 leaked = sorted(m for m in sys.modules if m.split('.')[0] == 'rclpy' or m.endswith('_msgs'))
 assert not leaked, leaked
 print(len(names))
-'''
+"""
 
 
 def test_core_imports_without_ros():

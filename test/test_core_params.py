@@ -34,7 +34,8 @@ def test_defaults_and_nested_dict():
 
 
 def test_range_error_names_parameter_value_and_range():
-    with pytest.raises(ValueError, match=r'Outer.mass_kg = -1.0 is out of range; allowed: \(0, inf\) kg'):
+    with pytest.raises(ValueError,
+                       match=r'Outer.mass_kg = -1.0 is out of range; allowed: \(0, inf\) kg'):
         Outer(mass_kg=-1.0)
     with pytest.raises(ValueError, match=r"mode = 'c' is not allowed"):
         Outer(mode='c')

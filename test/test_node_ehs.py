@@ -63,7 +63,8 @@ def test_bad_parameter_names_parameter_value_and_range(ros_context):
     with pytest.raises(ConfigError, match=r'max_gap_s = -1.0 is out of range'):
         make_node(EhsNode, context=ros_context, params={'max_gap_s': -1.0})
     with pytest.raises(ConfigError,
-                       match=r'^harvester\.r_z_ohm = -5\.0 is out of range; allowed: \(0, inf\) ohm'):
+                       match=r'^harvester\.r_z_ohm = -5\.0 is out of range; '
+                       r'allowed: \(0, inf\) ohm'):
         make_node(EhsNode, context=ros_context, params={'harvester.r_z_ohm': -5.0})
 
 

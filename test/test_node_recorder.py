@@ -6,12 +6,12 @@ a real ``recorder`` process stopped by SIGINT/SIGTERM leaves a bag every reader 
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import shutil
 import signal
 import subprocess
 import sys
 import uuid
-from pathlib import Path
 
 import pytest
 import yaml

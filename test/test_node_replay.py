@@ -127,10 +127,10 @@ def test_bad_parameters_fail_construction_naming_them(graph, bag, params, needle
 
 def test_replay_command_process_drives_a_subscriber(graph, bag):
     import os
+    from pathlib import Path
     import shutil
     import subprocess
     import sys
-    from pathlib import Path
 
     exe = Path(sys.executable).with_name('crane-ehs')
     exe = str(exe) if exe.exists() else shutil.which('crane-ehs')

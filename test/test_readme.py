@@ -1,7 +1,7 @@
 """The README's contract: two quick-start commands, CI runs the test one, docs match code."""
 
-import re
 from pathlib import Path
+import re
 
 import pytest
 

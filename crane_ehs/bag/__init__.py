@@ -4,7 +4,8 @@ rosbag2-compatible MCAP recording and reading (bytes on disk; no node code).
 :class:`BagWriter` writes a bag directory exactly as ROS 2 Jazzy's ``ros2 bag record -s mcap``
 does (``metadata.yaml`` version 9 + ``<name>_0.mcap``, profile ``ros2``); :class:`BagReader`
 reads such bags -- or any rosbag2 MCAP file, finished or interrupted -- back into messages or
-raw CDR bytes; :func:`recover` rewrites an interrupted bag as a finished one. Every failure is a :class:`BagError` whose message starts with the path.
+raw CDR bytes; :func:`recover` rewrites an interrupted bag as a finished one. Every failure
+is a :class:`BagError` whose message starts with the path.
 
 >>> from crane_ehs.bag import BagWriter, BagReader          # doctest: +SKIP
 >>> with BagWriter('out/run', custom_data={'scenario': 'lift'}) as w:

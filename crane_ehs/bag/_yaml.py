@@ -1,4 +1,4 @@
-"""
+r"""
 A small YAML emitter that lays documents out the way yaml-cpp (and so rosbag2) does.
 
 rosbag2 writes ``metadata.yaml`` and the ``offered_qos_profiles`` channel metadata with

@@ -29,9 +29,9 @@ import functools
 import importlib.util
 import json
 import os
+from pathlib import Path
 import re
 import sys
-from pathlib import Path
 
 from .errors import BagError
 

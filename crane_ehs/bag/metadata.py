@@ -28,8 +28,8 @@ the MCAP ``rosbag2`` metadata record under ``serialized_metadata``.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping
+import os
 from pathlib import Path
 from typing import Any
 

@@ -22,14 +22,14 @@ message classes when the type's Python package imports, and otherwise with
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Iterator
 import dataclasses
 import importlib
 import io
-import struct
-import warnings
-from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
+import struct
 from typing import Any
+import warnings
 
 import yaml
 
@@ -119,8 +119,8 @@ class _McapFile:
             summary = reader.get_summary()
         except Exception:  # noqa: BLE001 - no valid footer: an unfinished file, scanned below
             summary = None
-        if summary is not None and summary.statistics is not None and summary.chunk_indexes or summary is not None and summary.statistics is not None \
-                and summary.statistics.message_count == 0:
+        if summary is not None and summary.statistics is not None and (
+                summary.chunk_indexes or summary.statistics.message_count == 0):
             self._from_summary(reader, summary)
         else:
             self._scan()
@@ -336,7 +336,8 @@ class BagReader:
         self.custom_data: dict[str, str] = {}
         source = bag_meta if bag_meta is not None else serialized
         if source is not None:
-            self.custom_data = {str(k): str(v) for k, v in (source.get('custom_data') or {}).items()}
+            custom = source.get('custom_data') or {}
+            self.custom_data = {str(k): str(v) for k, v in custom.items()}
             self.ros_distro = str(source.get('ros_distro') or '')
         if not self.ros_distro:
             self.ros_distro = self.metadata.get('rosbag2', {}).get('ROS_DISTRO', '')

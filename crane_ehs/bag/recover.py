@@ -9,8 +9,8 @@ QoS and type hashes, ``custom_data`` and MCAP metadata records -- into a new bag
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
+import warnings
 
 from .reader import BagReader, BagWarning
 from .writer import BagWriter

@@ -17,10 +17,10 @@ does. With ``loop`` the next pass starts when the last message of the previous o
 
 from __future__ import annotations
 
-import math
-import time
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
+import math
+import time
 from typing import Any
 
 __all__ = ['ReplayScheduler', 'Scheduled', 'parse_remaps']

@@ -53,13 +53,13 @@ written at the predecessor's log time and counted in :attr:`BagWriter.clamped_co
 from __future__ import annotations
 
 import atexit
+from collections.abc import Iterable, Mapping
 import importlib.metadata
+from pathlib import Path
 import shutil
+from typing import Any
 import warnings
 import weakref
-from collections.abc import Iterable, Mapping
-from pathlib import Path
-from typing import Any
 
 from . import qos as _qos
 from .definitions import message_definition, split_type
@@ -481,7 +481,7 @@ class BagWriter:
         if self.clamped_count:
             warnings.warn(
                 f'{self.file_path}: {self.clamped_count} message(s) had a log time earlier '
-                'than their predecessor and were written at the predecessor\'s time',
+                "than their predecessor and were written at the predecessor's time",
                 RuntimeWarning, stacklevel=2)
 
     @property

@@ -1,4 +1,5 @@
-"""Run the harvester and the sensor-node budget offline on recorded crane motion.
+"""
+Run the harvester and the sensor-node budget offline on recorded crane motion.
 
 SOURCE is a bag (rosbag2 directory or .mcap) or a CSV file. The mapping says where the
 bottom-sheave motion is: a JointState topic and joint (default /crane/joint_states,
@@ -120,7 +121,8 @@ def _read_bag(path: Path, mapping):
         t, a, v = [], [], []
         if mapping.kind == 'joint_state':
             if typ != 'sensor_msgs/msg/JointState':
-                msg = f'{mapping.topic} is {typ}; kind joint_state needs sensor_msgs/msg/JointState'
+                msg = (f'{mapping.topic} is {typ}; kind joint_state needs '
+                       'sensor_msgs/msg/JointState')
                 raise ValueError(msg)
             for _, _log, m in r.messages(mapping.topic):
                 t.append(m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)

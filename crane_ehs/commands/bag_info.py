@@ -1,4 +1,5 @@
-"""Show what a bag holds: files, duration, topics with types and counts, custom_data.
+"""
+Show what a bag holds: files, duration, topics with types and counts, custom_data.
 
 Like ``ros2 bag info``; works on bag directories and bare .mcap files, and on interrupted
 recordings (it says how much was recoverable; --recover OUT rewrites them as a finished bag)::

@@ -1,4 +1,5 @@
-"""Simulate the hoisting mechanism alone (paper Figure 8) and write hoist.csv and hoist.png.
+"""
+Simulate the hoisting mechanism alone (paper Figure 8) and write hoist.csv and hoist.png.
 
 Runs the coupled motor / drive-train / rope / girder / load model from the paper's zero
 initial state. Without --scenario: the paper's immediate step start at t = 0, lift only, for
@@ -15,8 +16,8 @@ DIR/hoist_cycle.png; prints a short summary.
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
+import time
 
 import numpy as np
 

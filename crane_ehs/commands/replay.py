@@ -1,4 +1,5 @@
-"""Play a recorded bag (directory or .mcap) into the ROS graph with its original timing.
+"""
+Play a recorded bag (directory or .mcap) into the ROS graph with its original timing.
 
 Messages are published raw on publishers of the recorded types, paced by their log time
 (divided by --rate), with /clock from the log time (disable with --no-clock). --start/--end

@@ -1,4 +1,5 @@
-"""Run the whole chain (hoist, harvester, sensor node, recorder) and report the harvest.
+"""
+Run the whole chain (hoist, harvester, sensor node, recorder) and report the harvest.
 
 By default the three nodes and the recorder run in this process on one executor (no launch),
 as fast as the graph keeps up, recording every topic to DIR/bag. --offline chains the same

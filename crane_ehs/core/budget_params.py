@@ -296,7 +296,7 @@ class SensorNodeParams(Params):
             cell = self.storage.cell
             if not self.pmic.v_bat_ov_v > cell.ocv_v[0]:
                 msg = (
-                    f'pmic.v_bat_ov_v = {self.pmic.v_bat_ov_v} must exceed the cell\'s empty '
+                    f"pmic.v_bat_ov_v = {self.pmic.v_bat_ov_v} must exceed the cell's empty "
                     f'OCV storage.cell.ocv_v[0] = {cell.ocv_v[0]}'
                 )
                 raise ValueError(msg)

@@ -22,8 +22,8 @@ simulator's sample instants: a phase ends at the first sample at or after its co
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping
+import dataclasses
 from pathlib import Path
 from typing import Any
 

@@ -45,9 +45,9 @@ extra states of the same ODE, so they are integrated at the same order as the mo
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 import dataclasses
 import math
-from collections.abc import Callable, Mapping
 
 import numpy as np
 

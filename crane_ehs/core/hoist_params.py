@@ -146,7 +146,8 @@ class RopeParams(Params):
 
     @property
     def damping_factors(self) -> tuple[float, float]:
-        """``(leading, mass_factor)`` of Eq. 10, b = leading*sqrt(c (m2/2 + mass_factor rho A L)).
+        """
+        ``(leading, mass_factor)`` of Eq. 10, b = leading*sqrt(c (m2/2 + mass_factor rho A L)).
 
         Reading 'A' (default): leading = 2*0.07, mass factor 2. Reading 'B': leading =
         2*zeta (zeta = n_l/i_w, the Eq. 9 factor), mass factor 0.07.

@@ -11,8 +11,8 @@ no physics and no ROS types, so the node and the offline ``analyze`` path share 
 from __future__ import annotations
 
 import dataclasses
-import math
 from enum import Enum
+import math
 
 __all__ = ['SampleGate', 'Verdict']
 

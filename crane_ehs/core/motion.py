@@ -97,7 +97,7 @@ def sheave_motion(t: Any, angle: Any = None, rate: Any = None, *,
 
     def need(name: str, a: Any, *, offset: bool = True) -> np.ndarray:
         if a is None:
-            msg = f"mapping kind {m.kind!r} needs the {name} signal"
+            msg = f'mapping kind {m.kind!r} needs the {name} signal'
             raise ValueError(msg)
         arr = np.asarray(a, dtype=float)
         if arr.shape != (n,):

@@ -22,8 +22,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import typing
 from pathlib import Path
+import typing
 from typing import Any, Iterator, Mapping
 
 __all__ = ['Params', 'ParamSpec', 'describe', 'flatten', 'load_yaml_section', 'param']

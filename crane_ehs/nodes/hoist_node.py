@@ -29,7 +29,7 @@ from sensor_msgs.msg import JointState
 
 from crane_ehs import conversions
 from crane_ehs.core.cycle import Scenario
-from crane_ehs.core.hoist import HoistParams, HoistSimulator, JOINT_NAMES
+from crane_ehs.core.hoist import JOINT_NAMES, HoistParams, HoistSimulator
 from crane_ehs.nodes._params import ConfigError, declare_params
 from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
 from crane_ehs.nodes.config import HoistNodeConfig

@@ -25,9 +25,9 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-import rclpy
 from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -105,7 +105,7 @@ class ReplayNode(Node):
             raise ConfigError(f'remap: {exc}') from None
         cfg = self.config
         if not cfg.bag:
-            msg = 'bag = \'\': give the bag directory or .mcap file to play'
+            msg = "bag = '': give the bag directory or .mcap file to play"
             raise ConfigError(msg)
         try:
             self.reader = BagReader(cfg.bag)

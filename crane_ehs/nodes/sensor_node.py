@@ -132,7 +132,7 @@ class SensorNode(Node):
                 'measurements_done': b.measurements_done,
                 'measurements_missed': b.measurements_missed,
                 'rejected_energy_samples': self.rejected,
-                **{k: v for k, v in led.items()},
+                **led,
             },
         }
 
