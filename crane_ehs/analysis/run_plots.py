@@ -116,8 +116,13 @@ def plot_run(bag_dir: str | Path, png: str | Path, *, config: Any = None) -> Pat
                        label='storage above VBAT_OK / charging')
     ax[3].set_ylabel('node state')
     ax3b = ax[3].twinx()
-    ax3b.plot(d['t_meas_s'], np.arange(1, d['t_meas_s'].size + 1), drawstyle='steps-post',
-              color='tab:red', label='measurements made')
+    t_end = max(d['t_batt_s'][-1] if d['t_batt_s'].size else 0.0,
+                d['t_sheave_s'][-1] if d['t_sheave_s'].size else 0.0)
+    t_meas = np.concatenate(([0.0], d['t_meas_s'], [t_end]))
+    n_meas = np.concatenate(([0], np.arange(1, d['t_meas_s'].size + 1), [d['t_meas_s'].size]))
+    ax3b.plot(t_meas, n_meas, drawstyle='steps-post', color='tab:red',
+              label='measurements made')
+    ax3b.set_ylim(bottom=0)
     ax3b.set_ylabel('measurements\n(cumulative)')
     ax[3].legend(loc='upper left', fontsize=8)
     ax3b.legend(loc='lower right', fontsize=8)
