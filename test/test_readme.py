@@ -39,3 +39,16 @@ def test_every_documented_subcommand_exists():
     for name, module in COMMANDS:
         path = REPO / (module.replace('.', '/') + '.py')
         assert path.is_file(), f'{name}: {path} missing'
+
+
+def test_harness_example_in_the_readme_runs():
+    """The README's harness example is real code: run it with the real fixture."""
+    pytest.importorskip('rclpy')
+    from crane_ehs.testing import Graph
+
+    block = README.split('## Testing your own nodes against ours', 1)[1]
+    code = re.search(r'```python\n(.*?)```', block, flags=re.S).group(1)
+    scope: dict = {}
+    exec(compile(code, 'README.md', 'exec'), scope)  # noqa: S102 - our own documentation
+    with Graph() as g:
+        scope['test_my_encoder_drives_the_harvester'](g)
