@@ -167,8 +167,7 @@ def load_motion(source: str | Path, mapping) -> tuple[np.ndarray, np.ndarray, np
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``crane-ehs analyze``."""
-    import shutil
-
+    from crane_ehs.commands import prepare_output
     from crane_ehs.core.motion import harvest_from_motion
     from crane_ehs.simulation import ChainConfig
 
@@ -178,13 +177,7 @@ def run(args: argparse.Namespace) -> int:
     res = harvest_from_motion(t, a, r, ehs=cfg.ehs, sensor=cfg.sensor,
                               max_gap_s=mapping.max_gap_s)
     out = Path(args.out)
-    bag_dir = out / 'harvest'
-    if bag_dir.exists():
-        if not args.overwrite:
-            msg = f'{bag_dir} exists; pass --overwrite or choose another --out'
-            raise ValueError(msg)
-        shutil.rmtree(bag_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    bag_dir = prepare_output(out, 'harvest', overwrite=args.overwrite)
     _write_bag(bag_dir, res, cfg, mapping, args)
     _write_csv(out / 'harvest.csv', res)
     summary = res.summary()

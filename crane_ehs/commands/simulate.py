@@ -45,21 +45,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Execute ``crane-ehs simulate``."""
-    import shutil
-
     from tqdm import tqdm
 
+    from crane_ehs.commands import prepare_output
     from crane_ehs.simulation import ChainConfig, GraphRun, OfflineRun
 
     cfg = ChainConfig.load(args.config, scenario=args.scenario, duration_s=args.duration)
     out = Path(args.out)
-    bag = out / 'bag'
-    if bag.exists():
-        if not args.overwrite:
-            msg = f'{bag} exists; pass --overwrite to replace it or choose another --out'
-            raise ValueError(msg)
-        shutil.rmtree(bag)
-    out.mkdir(parents=True, exist_ok=True)
+    bag = prepare_output(out, 'bag', overwrite=args.overwrite)
     total = round(cfg.duration_s, 3) if cfg.duration_s else None
     bar = tqdm(total=total, unit='sim s', disable=args.quiet,
                bar_format='{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]'
