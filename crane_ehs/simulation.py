@@ -26,6 +26,7 @@ import math
 from pathlib import Path
 import time
 from typing import Any, Callable
+import warnings
 
 import numpy as np
 
@@ -350,6 +351,28 @@ _TOPICS = [
 ]
 
 
+
+def _published(hoist, ehs, sensor) -> dict[str, int]:
+    """Messages the in-process graph has published so far on each recorded topic."""
+    return {
+        '/clock': hoist.clock_published,
+        '/crane/joint_states': hoist.published,
+        '/crane/ehs/voltage': ehs.published,
+        '/crane/ehs/power': ehs.published,
+        '/crane/ehs/energy': ehs.published,
+        '/crane/sensor_node/battery': sensor.battery_published,
+        '/crane/sensor_node/hook_acceleration': sensor.measurements_published,
+        '/diagnostics': hoist._diag.published + ehs._diag.published + sensor._diag.published,
+    }
+
+
+def _published_total(hoist, ehs, sensor) -> int:
+    """``sum(_published(...).values())`` without building the dict (checked per spin)."""
+    return (hoist.clock_published + hoist.published + 3 * ehs.published
+            + sensor.battery_published + sensor.measurements_published
+            + hoist._diag.published + ehs._diag.published + sensor._diag.published)
+
+
 def _qos_for(topic: str):
     """The QoS the graph's publishers offer on ``topic`` (recorded as rosbag2 does)."""
     from rclpy.qos import QoSProfile
@@ -449,40 +472,48 @@ class GraphRun:
                 ex.add_node(n)
             self._wait_matched(ex, hoist, ehs, sensor, recorder)
             peak_w = 0.0
-            wall0 = time.perf_counter()
             t_ns = [0]
+            writer = None
+            lost = dict.fromkeys((t for t, _ in _TOPICS), 0)  # given up on after a timeout
             if recorder is not None:
+                writer = recorder.writer
                 # Log time = the sim time of the sample that caused the message (exact),
                 # rather than /clock as delivered to the recorder's time source (best effort,
                 # depth 1: it lags and drops under load).
                 recorder.log_time_ns = lambda: t_ns[0]
+
+            def caught_up() -> bool:
+                # Every subscriber has taken every message this sample caused, so the next
+                # sample's messages cannot be logged at this sample's time or vice versa.
+                n = hoist.published
+                if ehs.gate.seen < n or sensor.samples_seen < n:
+                    return False
+                if writer is None:
+                    return True
+                # The total is cheap and reached only at the end of the sample; the exact
+                # per-topic check then runs about once per sample.
+                if writer.message_count + sum(lost.values()) < _published_total(
+                        hoist, ehs, sensor):
+                    return False
+                return all(writer.count(t) + lost[t] >= k
+                           for t, k in _published(hoist, ehs, sensor).items())
+
+            wall0 = time.perf_counter()
             while not hoist.done:
                 # One sample at a time through the whole graph, so every message it causes
                 # is recorded at that sample's sim time.
                 if not hoist.step(1):
                     break
-                target = hoist.published
                 t_ns[0] = round(hoist.t_s * 1e9)
                 deadline = time.monotonic() + self.timeout_s
-
-                def caught_up(target: int = target) -> bool:
-                    if ehs.gate.seen < target or sensor.samples_seen < target:
-                        return False
-                    if recorder is None:
-                        return True
-                    w = recorder.writer
-                    return w.count('/crane/joint_states') >= target and \
-                        w.count('/crane/ehs/energy') >= ehs.gate.accepted
-
                 while not caught_up():
                     ex.spin_once(timeout_sec=0.05)
                     if time.monotonic() > deadline:
+                        self._give_up(writer, lost, hoist, ehs, sensor)
                         break
                 peak_w = max(peak_w, ehs.harvester.power_w)
-                if self.progress and target % 100 == 0:
+                if self.progress and hoist.published % 100 == 0:
                     self.progress(hoist.t_s)
-            if recorder is not None:
-                self._drain(ex, recorder)
             wall = time.perf_counter() - wall0
             dropped = hoist.published - ehs.gate.seen
             summary = _summary('graph', cfg, wall, hoist.published, ehs.harvester.energy_j,
@@ -497,26 +528,38 @@ class GraphRun:
             ctx.try_shutdown()
         return summary
 
-    @staticmethod
-    def _drain(ex, recorder, quiet_s: float = 0.2, timeout_s: float = 5.0) -> None:
-        """Spin until the recorder has seen nothing new for ``quiet_s`` (bounded)."""
-        deadline = time.monotonic() + timeout_s
-        last, since = recorder.writer.message_count, time.monotonic()
-        while time.monotonic() < deadline and time.monotonic() - since < quiet_s:
-            ex.spin_once(timeout_sec=0.02)
-            n = recorder.writer.message_count
-            if n != last:
-                last, since = n, time.monotonic()
+    def _give_up(self, writer, lost, hoist, ehs, sensor) -> None:
+        """
+        After a timeout: count what the recorder is missing as lost, so later samples
+        do not wait for it again.
+        """
+        if writer is None:
+            return
+        short = {t: k - writer.count(t) - lost[t]
+                 for t, k in _published(hoist, ehs, sensor).items()}
+        short = {t: k for t, k in short.items() if k > 0}
+        for t, k in short.items():
+            lost[t] += k
+        if short:
+            warnings.warn(f'recorder did not receive within {self.timeout_s:g} s: {short} '
+                          f'(at t = {hoist.t_s:.6f} s); the bag lacks them', RuntimeWarning,
+                          stacklevel=3)
 
     def _wait_matched(self, ex, hoist, ehs, sensor, recorder) -> None:
         deadline = time.monotonic() + self.timeout_s
         subs = 2 + (recorder is not None)
+        recorded = {t for t, _ in _TOPICS}
+        # Every publisher of a recorded topic must reach the recorder before the first sample
+        # (/diagnostics has three), or its first messages would be missing from the bag.
+        to_recorder = [p for n in (hoist, ehs, sensor) for p in n.publishers
+                       if p.topic_name in recorded] if recorder is not None else []
 
         def ready() -> bool:
             ok = hoist._pub_js.get_subscription_count() >= subs and \
                 ehs._pub_e.get_subscription_count() >= 1 + (recorder is not None)
             if recorder is not None:
-                ok = ok and recorder.ready()
+                ok = ok and recorder.ready() and \
+                    all(p.get_subscription_count() >= 1 for p in to_recorder)
             return ok
 
         while not ready():
@@ -525,4 +568,3 @@ class GraphRun:
                 msg = 'the in-process graph did not connect within {:.0f} s'.format(
                     self.timeout_s)
                 raise RuntimeError(msg)
-

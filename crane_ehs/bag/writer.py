@@ -103,6 +103,104 @@ def _check_str_map(name: str, value: Mapping[str, Any] | None) -> dict[str, str]
     return out
 
 
+def _fast_writer_class() -> type:
+    """
+    ``mcap.writer.Writer`` with a cheaper ``add_message``, or the plain class.
+
+    The library's ``add_message`` builds a ``Message`` record object and writes it field by
+    field into the open chunk (≈ 5 µs a message, the larger part of recording a graph
+    message). The subclass appends the same bytes with one ``struct.pack`` and does the same
+    index and statistics bookkeeping, so the file is byte-for-byte what the library writes
+    (a test compares the two). It relies on the library's private chunk state; if that is not
+    there (another ``mcap`` version), the plain writer is used.
+    """
+    import struct
+
+    from mcap._chunk_builder import ChunkBuilder
+    from mcap.opcode import Opcode
+    from mcap.records import MessageIndex
+    import mcap.writer as mw
+
+    probe = mw.Writer.__new__(mw.Writer)
+    try:
+        mw.Writer.__init__(probe, _NullStream())
+        cb = probe._Writer__chunk_builder  # noqa: SLF001
+        stats = probe._Writer__statistics  # noqa: SLF001
+        usable = (isinstance(cb, ChunkBuilder) and hasattr(cb.record_writer, '_buffer')
+                  and isinstance(probe._Writer__chunk_size, int)  # noqa: SLF001
+                  and hasattr(mw.Writer, '_Writer__finalize_chunk')
+                  and all(hasattr(cb, a) for a in ('message_indices', 'message_start_time',
+                                                   'message_end_time', 'num_messages'))
+                  and all(hasattr(stats, a) for a in ('message_count', 'message_start_time',
+                                                      'message_end_time',
+                                                      'channel_message_counts')))
+    except (AttributeError, TypeError):
+        usable = False
+    if not usable:
+        return mw.Writer
+    # opcode, record length, channel id, sequence, log time, publish time; then the data
+    head = struct.Struct('<BQHIQQ').pack
+    opcode = int(Opcode.MESSAGE)
+    fields = 2 + 4 + 8 + 8
+
+    class FastWriter(mw.Writer):
+        def add_message(self, channel_id: int, log_time: int, data: bytes,
+                        publish_time: int, sequence: int = 0) -> None:
+            cb = self._Writer__chunk_builder
+            if cb is None:
+                super().add_message(channel_id, log_time, data, publish_time, sequence)
+                return
+            st = self._Writer__statistics
+            if st.message_count == 0 or log_time < st.message_start_time:
+                st.message_start_time = log_time
+            if log_time > st.message_end_time:
+                st.message_end_time = log_time
+            st.channel_message_counts[channel_id] += 1
+            st.message_count += 1
+            if cb.num_messages == 0 or log_time < cb.message_start_time:
+                cb.message_start_time = log_time
+            if log_time > cb.message_end_time:
+                cb.message_end_time = log_time
+            index = cb.message_indices.get(channel_id)
+            if index is None:
+                index = cb.message_indices[channel_id] = MessageIndex(
+                    channel_id=channel_id, records=[])
+            buf = cb.record_writer._buffer
+            offset = buf.tell()
+            index.records.append((log_time, offset))
+            cb.num_messages += 1
+            buf.write(head(opcode, fields + len(data), channel_id, sequence, log_time,
+                           publish_time))
+            buf.write(data)
+            if buf.tell() > self._Writer__chunk_size:
+                self._Writer__finalize_chunk()
+
+    return FastWriter
+
+
+class _NullStream:
+    """Write-only stream that discards (for probing the ``mcap`` writer's internals)."""
+
+    def write(self, data: bytes) -> int:
+        return len(data)
+
+    def tell(self) -> int:
+        return 0
+
+    def flush(self) -> None:
+        pass
+
+
+_WRITER_CLASS: type | None = None
+
+
+def _writer_class() -> type:
+    global _WRITER_CLASS  # noqa: PLW0603 - resolved once per process
+    if _WRITER_CLASS is None:
+        _WRITER_CLASS = _fast_writer_class()
+    return _WRITER_CLASS
+
+
 def _close_at_exit(ref: weakref.ref) -> None:
     writer = ref()
     if writer is not None:
@@ -204,8 +302,8 @@ class BagWriter:
         comp = {'zstd': mw.CompressionType.ZSTD, 'lz4': mw.CompressionType.LZ4,
                 'none': mw.CompressionType.NONE}[compression]
         # Chunking is driven here (time and size), so the library's own size trigger is off.
-        self._mcap = mw.Writer(self._stream, chunk_size=2**62, compression=comp,
-                               enable_crcs=True)
+        self._mcap = _writer_class()(self._stream, chunk_size=2**62, compression=comp,
+                                     enable_crcs=True)
         self._mcap.start(profile='ros2',
                          library=f'crane_ehs {_package_version()}; mcap-python {_mcap_version()}')
         for name, record in extra_records.items():

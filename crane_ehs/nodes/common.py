@@ -48,6 +48,8 @@ class DiagnosticsTimer:
         self._period_s = period_s
         self._next_s: float | None = None
         self._status = status
+        #: Statuses published so far (an in-process driver accounts for every message).
+        self.published = 0
 
     def tick(self, t_s: float) -> None:
         """Call with the current sim time; publishes when due."""
@@ -61,6 +63,7 @@ class DiagnosticsTimer:
     def publish(self, t_s: float) -> None:
         """Publish one status now."""
         self._pub.publish(conversions.diagnostic_array(t_s, [self._status()]))
+        self.published += 1
 
 
 def run_node(factory: Callable[..., Node], args: list[str] | None = None, *,

@@ -70,6 +70,8 @@ class EhsNode(Node):
         self._offset = self.config.angle_offset_rad
         self._joint = self.config.joint_name
         self._out = Float64()
+        #: Samples answered so far: one message on each of the three outputs per sample.
+        self.published = 0
 
     def on_joint_state(self, msg: JointState) -> None:
         """Admit one sample, advance the harvester to it, publish the outputs."""
@@ -94,6 +96,7 @@ class EhsNode(Node):
         self._pub_p.publish(out)
         out.data = h.energy_j
         self._pub_e.publish(out)
+        self.published += 1
         self._diag.tick(t_s)
 
     def _status(self) -> dict:

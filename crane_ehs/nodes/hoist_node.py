@@ -71,8 +71,11 @@ class HoistNode(Node):
         self.dt_s = 1.0 / self.config.publish_rate_hz
         self.end_s = self.config.duration_s if self.config.duration_s > 0 else math.inf
         self.published = 0
+        #: ``/clock`` messages published so far (every ``clock_every_n``-th sample).
+        self.clock_published = 0
         self._js = conversions.JointStateBuilder(JOINT_NAMES)
         self._clock_msg = Clock()
+        self._clock_stamp = self._clock_msg.clock  # refilled in place, like the JointState
         self._pub_js = self.create_publisher(JointState, 'joint_states', coupling_qos())
         self._pub_clock = self.create_publisher(Clock, '/clock', 10)
         self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
@@ -127,8 +130,10 @@ class HoistNode(Node):
             i = self._k
             t = self._t[i]
             if self.published % every == 0:
-                self._clock_msg.clock = conversions.time_from_s(t)
+                self._clock_stamp.sec, self._clock_stamp.nanosec = divmod(
+                    round(t * 1_000_000_000), 1_000_000_000)
                 self._pub_clock.publish(self._clock_msg)
+                self.clock_published += 1
             self._pub_js.publish(self._js.build(t, self._pos[i], self._vel[i], self._eff[i]))
             self.published += 1
             self._k += 1

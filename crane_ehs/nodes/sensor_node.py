@@ -75,6 +75,9 @@ class SensorNode(Node):
         self._hook_v: float | None = None
         self._hook_a = 0.0
         self._next_batt_s: float | None = None
+        #: Messages published so far on ``sensor_node/battery`` and ``hook_acceleration``.
+        self.battery_published = 0
+        self.measurements_published = 0
 
     def on_energy(self, msg: Float64) -> None:
         """Accumulate the harvested-energy increment (a decrease means the source restarted)."""
@@ -108,6 +111,7 @@ class SensorNode(Node):
         self.t_s = t_s
         for _ in range(done):
             self._pub_meas.publish(conversions.hook_imu(t_s, self._hook_a))
+            self.measurements_published += 1
         if t_s >= self._next_batt_s:
             self.publish_battery()
             self._next_batt_s = t_s + self.config.battery_period_s
@@ -117,6 +121,7 @@ class SensorNode(Node):
         """Publish the storage state now."""
         self._pub_batt.publish(conversions.battery_from_budget(
             self.t_s or 0.0, self.budget, self.node_params))
+        self.battery_published += 1
 
     def _status(self) -> dict:
         b = self.budget

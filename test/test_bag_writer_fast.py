@@ -1,0 +1,99 @@
+"""
+Tier bag: the recorder's fast MCAP message path writes exactly what the ``mcap`` library's own
+``Writer.add_message`` writes.
+"""
+
+from __future__ import annotations
+
+import random
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import mcap.writer as mw
+import pytest
+
+from crane_ehs.bag import BagWriter
+from crane_ehs.bag import writer as bag_writer
+
+TOPICS = ['/a', '/b/c', '/clock']
+# Falling times are part of the streams (clamped by the writer, which warns at close).
+pytestmark = pytest.mark.filterwarnings('ignore:.*earlier than their predecessor')
+
+
+def _write(path, plain: bool, ops, **kwargs) -> bytes:
+    """Replay ``ops`` into a bag; ``plain``: through the library's unmodified ``add_message``."""
+    w = BagWriter(path, custom_data={'k': 'v'}, time_order='clamp', **kwargs)
+    if plain:
+        # The library's own method, looked up on the base class (what the fast path replaces).
+        w._mcap.add_message = mw.Writer.add_message.__get__(w._mcap)
+    for op in ops:
+        if op[0] == 'topic':
+            w.add_topic(op[1], 'std_msgs/msg/String')
+        elif op[0] == 'flush':
+            w.flush()
+        else:
+            _, topic, data, t_ns, pub_ns = op
+            w.write(topic, data, t_ns, pub_ns)
+    w.close()
+    return w.file_path.read_bytes()
+
+
+def _ops(rng: random.Random, n: int):
+    """Topics added on the way, messages with times that mostly rise (some fall: clamped),
+    payloads from empty to larger than a small chunk, explicit flushes."""
+    ops = [('topic', TOPICS[0])]
+    known = [TOPICS[0]]
+    t = 0
+    for _ in range(n):
+        r = rng.random()
+        if r < 0.03 and len(known) < len(TOPICS):
+            known.append(TOPICS[len(known)])
+            ops.append(('topic', known[-1]))
+        elif r < 0.06:
+            ops.append(('flush',))
+        else:
+            t += rng.choice([0, 1, 1000, 10**6, 3 * 10**8]) - (5 if rng.random() < 0.05 else 0)
+            t = max(t, 0)
+            data = rng.randbytes(rng.choice([0, 4, 12, 97, 3000]))
+            pub = None if rng.random() < 0.5 else rng.randrange(0, 2**63)
+            ops.append(('msg', rng.choice(known), data, t, pub))
+    return ops
+
+
+def test_fast_path_is_in_use():
+    # Otherwise the comparisons below would compare the library with itself.
+    assert bag_writer._writer_class() is not mw.Writer
+    assert issubclass(bag_writer._writer_class(), mw.Writer)
+
+
+@pytest.mark.parametrize('compression', ['zstd', 'none'])
+def test_fast_path_writes_the_same_bytes_as_the_library(tmp_path, compression):
+    ops = _ops(random.Random(7), 3000)
+    kw = {'compression': compression, 'chunk_interval_s': 0.5, 'chunk_size_bytes': 20_000}
+    # Same bag name: the name is part of the file (rosbag2 metadata record).
+    fast = _write(tmp_path / 'fast' / 'bag', False, ops, **kw)
+    plain = _write(tmp_path / 'plain' / 'bag', True, ops, **kw)
+    assert fast == plain
+    # ... and that file holds every message, in order, at its clamped log time.
+    from mcap.reader import make_reader
+
+    with open(tmp_path / 'fast' / 'bag' / 'bag_0.mcap', 'rb') as f:
+        got = [(c.topic, m.log_time, m.publish_time, m.data)
+               for _, c, m in make_reader(f).iter_messages(log_time_order=False)]
+    want, last = [], 0
+    for op in ops:
+        if op[0] == 'msg':
+            _, topic, data, t_ns, pub_ns = op
+            last = max(last, t_ns)
+            want.append((topic, last, last if pub_ns is None else pub_ns, data))
+    assert got == want
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(0, 200))
+def test_fast_path_matches_the_library_on_random_streams(tmp_path_factory, seed, n):
+    d = tmp_path_factory.mktemp('w')
+    ops = _ops(random.Random(seed), n)
+    kw = {'compression': 'none', 'chunk_interval_s': 0.1, 'chunk_size_bytes': 4096}
+    assert _write(d / 'fast' / 'bag', False, ops, **kw) == \
+        _write(d / 'plain' / 'bag', True, ops, **kw)
