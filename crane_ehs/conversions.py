@@ -99,12 +99,24 @@ class JointStateBuilder:
     def build(self, t_s: float, position: Any, velocity: Any, effort: Any) -> JointState:
         """The message for sim time ``t_s`` [s] with the given rows (numpy arrays or lists)."""
         sec, nsec = divmod(round(t_s * _NS), _NS)
+        return self.fill(
+            sec, nsec, position.tolist() if hasattr(position, 'tolist') else list(position),
+            velocity.tolist() if hasattr(velocity, 'tolist') else list(velocity),
+            effort.tolist() if hasattr(effort, 'tolist') else list(effort))
+
+    def fill(self, sec: int, nanosec: int, position: list[float], velocity: list[float],
+             effort: list[float]) -> JointState:
+        """
+        The message stamped ``sec`` s + ``nanosec`` ns with the given rows (lists of float,
+        one per joint: what :meth:`build` does after converting, for callers that convert a
+        whole block at once).
+        """
         self._stamp.sec = sec
-        self._stamp.nanosec = nsec
+        self._stamp.nanosec = nanosec
         m = self.msg
-        m.position = position.tolist() if hasattr(position, 'tolist') else list(position)
-        m.velocity = velocity.tolist() if hasattr(velocity, 'tolist') else list(velocity)
-        m.effort = effort.tolist() if hasattr(effort, 'tolist') else list(effort)
+        m.position = position
+        m.velocity = velocity
+        m.effort = effort
         return m
 
 
@@ -115,14 +127,16 @@ def joint_sample(msg: JointState, joint: str) -> tuple[float, float | None, floa
     A joint is absent if its name is missing or its position/velocity array is too short
     (JointState allows empty arrays for unknown fields).
     """
-    t_s = stamp_to_s(msg.header.stamp)
+    stamp = msg.header.stamp
+    t_s = stamp.sec + stamp.nanosec * 1e-9  # stamp_to_s, inlined: called per sample per node
+    names = msg.name
     try:
-        i = list(msg.name).index(joint)
+        i = (names if type(names) is list else list(names)).index(joint)
     except ValueError:
         return t_s, None, None
-    pos = msg.position[i] if i < len(msg.position) else None
-    vel = msg.velocity[i] if i < len(msg.velocity) else None
-    return t_s, pos, vel
+    position, velocity = msg.position, msg.velocity
+    return (t_s, position[i] if i < len(position) else None,
+            velocity[i] if i < len(velocity) else None)
 
 
 def float64(value: float) -> Float64:

@@ -366,13 +366,6 @@ def _published(hoist, ehs, sensor) -> dict[str, int]:
     }
 
 
-def _published_total(hoist, ehs, sensor) -> int:
-    """``sum(_published(...).values())`` without building the dict (checked per spin)."""
-    return (hoist.clock_published + hoist.published + 3 * ehs.published
-            + sensor.battery_published + sensor.measurements_published
-            + hoist._diag.published + ehs._diag.published + sensor._diag.published)
-
-
 def _qos_for(topic: str):
     """The QoS the graph's publishers offer on ``topic`` (recorded as rosbag2 does)."""
     from rclpy.qos import QoSProfile
@@ -471,7 +464,6 @@ class GraphRun:
             for n in nodes:
                 ex.add_node(n)
             self._wait_matched(ex, hoist, ehs, sensor, recorder)
-            peak_w = 0.0
             t_ns = [0]
             writer = None
             lost = dict.fromkeys((t for t, _ in _TOPICS), 0)  # given up on after a timeout
@@ -482,20 +474,26 @@ class GraphRun:
                 # depth 1: it lags and drops under load).
                 recorder.log_time_ns = lambda: t_ns[0]
 
+            gate = ehs.gate
+            count = writer.count if writer is not None else None
+            energy = '/crane/ehs/energy'
+
             def caught_up() -> bool:
-                # Every subscriber has taken every message this sample caused, so the next
-                # sample's messages cannot be logged at this sample's time or vice versa.
+                # Every subscriber has taken every message this sample caused, so no message
+                # is logged at the next sample's time and the nodes see the samples in step.
                 n = hoist.published
-                if ehs.gate.seen < n or sensor.samples_seen < n:
+                if gate.seen < n or sensor.samples_seen < n:
                     return False
-                if writer is None:
+                m = ehs.published
+                if sensor.energy_samples_seen < m:
+                    return False
+                if count is None:
                     return True
-                # The total is cheap and reached only at the end of the sample; the exact
-                # per-topic check then runs about once per sample.
-                if writer.message_count + sum(lost.values()) < _published_total(
-                        hoist, ehs, sensor):
+                # ehs/energy is the recorder's last high-rate message of a sample; the exact
+                # check of every topic runs once it is in (about once per sample).
+                if count(energy) + lost[energy] < m:
                     return False
-                return all(writer.count(t) + lost[t] >= k
+                return all(count(t) + lost[t] >= k
                            for t, k in _published(hoist, ehs, sensor).items())
 
             wall0 = time.perf_counter()
@@ -511,13 +509,13 @@ class GraphRun:
                     if time.monotonic() > deadline:
                         self._give_up(writer, lost, hoist, ehs, sensor)
                         break
-                peak_w = max(peak_w, ehs.harvester.power_w)
                 if self.progress and hoist.published % 100 == 0:
                     self.progress(hoist.t_s)
             wall = time.perf_counter() - wall0
             dropped = hoist.published - ehs.gate.seen
             summary = _summary('graph', cfg, wall, hoist.published, ehs.harvester.energy_j,
-                               peak_w, sensor.budget, dropped, ehs.gate.rejected, bag_dir)
+                               ehs.peak_power_w, sensor.budget, dropped, ehs.gate.rejected,
+                               bag_dir)
         finally:
             for n in reversed(nodes):
                 finish = getattr(n, 'finish', None)

@@ -114,7 +114,9 @@ def _fast_writer_class() -> type:
     (a test compares the two). It relies on the library's private chunk state; if that is not
     there (another ``mcap`` version), the plain writer is used.
     """
+    import array
     import struct
+    import sys
 
     from mcap._chunk_builder import ChunkBuilder
     from mcap.opcode import Opcode
@@ -142,6 +144,25 @@ def _fast_writer_class() -> type:
     head = struct.Struct('<BQHIQQ').pack
     opcode = int(Opcode.MESSAGE)
     fields = 2 + 4 + 8 + 8
+    index_head = struct.Struct('<HI').pack
+    swap = sys.byteorder != 'little'
+
+    class PackedIndex(MessageIndex):
+        """
+        A chunk's message index for one channel, kept as a flat ``array('Q')`` of
+        (log time, offset) pairs and written in one piece: the library writes each pair
+        with two ``struct.pack`` calls (≈ 3 ms per 5000-message chunk).
+        """
+
+        def write(self, stream) -> None:
+            pairs = self.records
+            if swap:
+                pairs = array.array('Q', pairs)
+                pairs.byteswap()
+            stream.start_record(Opcode.MESSAGE_INDEX)
+            stream.write(index_head(self.channel_id, len(pairs) * 8))
+            stream.write(pairs.tobytes())
+            stream.finish_record()
 
     class FastWriter(mw.Writer):
         def add_message(self, channel_id: int, log_time: int, data: bytes,
@@ -163,11 +184,11 @@ def _fast_writer_class() -> type:
                 cb.message_end_time = log_time
             index = cb.message_indices.get(channel_id)
             if index is None:
-                index = cb.message_indices[channel_id] = MessageIndex(
-                    channel_id=channel_id, records=[])
+                index = cb.message_indices[channel_id] = PackedIndex(
+                    channel_id=channel_id, records=array.array('Q'))
             buf = cb.record_writer._buffer
             offset = buf.tell()
-            index.records.append((log_time, offset))
+            index.records.extend((log_time, offset))
             cb.num_messages += 1
             buf.write(head(opcode, fields + len(data), channel_id, sequence, log_time,
                            publish_time))

@@ -72,6 +72,8 @@ class EhsNode(Node):
         self._out = Float64()
         #: Samples answered so far: one message on each of the three outputs per sample.
         self.published = 0
+        #: Highest power published so far [W].
+        self.peak_power_w = 0.0
 
     def on_joint_state(self, msg: JointState) -> None:
         """Admit one sample, advance the harvester to it, publish the outputs."""
@@ -92,8 +94,10 @@ class EhsNode(Node):
         out = self._out  # reused: publish() serialises before returning
         out.data = h.voltage_v
         self._pub_u.publish(out)
-        out.data = h.power_w
+        p = out.data = h.power_w
         self._pub_p.publish(out)
+        if p > self.peak_power_w:
+            self.peak_power_w = p
         out.data = h.energy_j
         self._pub_e.publish(out)
         self.published += 1

@@ -110,7 +110,13 @@ class HoistNode(Node):
         s = self.sim.advance(n, self.dt_s)
         self._wall_used += time.perf_counter() - w0
         self._t = s.t_s.tolist()
-        self._pos, self._vel, self._eff = s.joint_position, s.joint_velocity, s.joint_effort
+        # Converted once per block rather than once per sample and field: stamps as
+        # (sec, nanosec) rounded like conversions.time_from_s, rows as lists of floats.
+        sec, nsec = np.divmod(np.round(s.t_s * 1e9).astype(np.int64), 1_000_000_000)
+        self._stamps = list(zip(sec.tolist(), nsec.tolist()))
+        self._pos = s.joint_position.tolist()
+        self._vel = s.joint_velocity.tolist()
+        self._eff = s.joint_effort.tolist()
         self._k = 0
         return True
 
@@ -129,12 +135,15 @@ class HoistNode(Node):
                 break
             i = self._k
             t = self._t[i]
+            sec, nsec = self._stamps[i]
             if self.published % every == 0:
-                self._clock_stamp.sec, self._clock_stamp.nanosec = divmod(
-                    round(t * 1_000_000_000), 1_000_000_000)
+                clock = self._clock_stamp
+                clock.sec = sec
+                clock.nanosec = nsec
                 self._pub_clock.publish(self._clock_msg)
                 self.clock_published += 1
-            self._pub_js.publish(self._js.build(t, self._pos[i], self._vel[i], self._eff[i]))
+            self._pub_js.publish(self._js.fill(sec, nsec, self._pos[i], self._vel[i],
+                                               self._eff[i]))
             self.published += 1
             self._k += 1
             self._t_pub = t

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import dataclasses
 import datetime
-import functools
 import json
 import re
 from typing import Any
@@ -193,13 +192,23 @@ class RecorderNode(Node):
             type_hash=None if digest == 'INVALID' else digest)
         qos = subscription_qos(endpoints, self.config.queue_depth)
         self._subs[topic] = self.create_subscription(
-            cls, topic, functools.partial(self._on_message, topic), qos, raw=True)
+            cls, topic, self._receiver(topic), qos, raw=True)
         self.get_logger().info(f'recording {topic} [{msg_type}]')
 
     # -- data -----------------------------------------------------------------------------
-    def _on_message(self, topic: str, data: bytes) -> None:
-        if not self.writer.closed:
-            self.writer.write(topic, data, self.log_time_ns())
+    def _receiver(self, topic: str):
+        """
+        The raw subscription callback for ``topic``: its CDR bytes to the bag, logged at
+        :meth:`log_time_ns` (looked up per message: a driver may replace it later).
+        """
+        writer = self.writer
+        write = writer.write
+
+        def on_message(data: bytes) -> None:
+            if not writer.closed:
+                write(topic, data, self.log_time_ns())
+
+        return on_message
 
     def log_time_ns(self) -> int:
         """

@@ -71,6 +71,7 @@ class SensorNode(Node):
         self.pending_j = 0.0          # received but not yet applied
         self.rejected = 0
         self.samples_seen = 0
+        self.energy_samples_seen = 0
         self.t_s: float | None = None
         self._hook_v: float | None = None
         self._hook_a = 0.0
@@ -81,6 +82,7 @@ class SensorNode(Node):
 
     def on_energy(self, msg: Float64) -> None:
         """Accumulate the harvested-energy increment (a decrease means the source restarted)."""
+        self.energy_samples_seen += 1
         e = msg.data
         if not math.isfinite(e) or e < 0.0:
             self.rejected += 1
