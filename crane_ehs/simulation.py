@@ -366,6 +366,14 @@ def _published(hoist, ehs, sensor) -> dict[str, int]:
     }
 
 
+
+def _published_total(hoist, ehs, sensor) -> int:
+    """``sum(_published(...).values())`` without building the dict (checked per sample)."""
+    return (hoist.clock_published + hoist.published + 3 * ehs.published
+            + sensor.battery_published + sensor.measurements_published
+            + hoist._diag.published + ehs._diag.published + sensor._diag.published)
+
+
 def _qos_for(topic: str):
     """The QoS the graph's publishers offer on ``topic`` (recorded as rosbag2 does)."""
     from rclpy.qos import QoSProfile
@@ -467,6 +475,7 @@ class GraphRun:
             t_ns = [0]
             writer = None
             lost = dict.fromkeys((t for t, _ in _TOPICS), 0)  # given up on after a timeout
+            lost_total = [0]
             if recorder is not None:
                 writer = recorder.writer
                 # Log time = the sim time of the sample that caused the message (exact),
@@ -489,12 +498,13 @@ class GraphRun:
                     return False
                 if count is None:
                     return True
-                # ehs/energy is the recorder's last high-rate message of a sample; the exact
-                # check of every topic runs once it is in (about once per sample).
+                # ehs/energy is the recorder's last high-rate message of a sample; the other
+                # topics are checked once it is in (about once per sample). A topic never
+                # holds more than was published on it, so equal totals mean equal counts.
                 if count(energy) + lost[energy] < m:
                     return False
-                return all(count(t) + lost[t] >= k
-                           for t, k in _published(hoist, ehs, sensor).items())
+                return writer.message_count + lost_total[0] >= _published_total(
+                    hoist, ehs, sensor)
 
             wall0 = time.perf_counter()
             while not hoist.done:
@@ -504,10 +514,13 @@ class GraphRun:
                     break
                 t_ns[0] = round(hoist.t_s * 1e9)
                 deadline = time.monotonic() + self.timeout_s
+                spins = 0
                 while not caught_up():
                     ex.spin_once(timeout_sec=0.05)
-                    if time.monotonic() > deadline:
-                        self._give_up(writer, lost, hoist, ehs, sensor)
+                    spins += 1
+                    # A sample takes about 8 spins; the clock is read every 8th.
+                    if not spins & 7 and time.monotonic() > deadline:
+                        lost_total[0] += self._give_up(writer, lost, hoist, ehs, sensor)
                         break
                 if self.progress and hoist.published % 100 == 0:
                     self.progress(hoist.t_s)
@@ -526,13 +539,13 @@ class GraphRun:
             ctx.try_shutdown()
         return summary
 
-    def _give_up(self, writer, lost, hoist, ehs, sensor) -> None:
+    def _give_up(self, writer, lost, hoist, ehs, sensor) -> int:
         """
         After a timeout: count what the recorder is missing as lost, so later samples
-        do not wait for it again.
+        do not wait for it again; return how many messages that is.
         """
         if writer is None:
-            return
+            return 0
         short = {t: k - writer.count(t) - lost[t]
                  for t, k in _published(hoist, ehs, sensor).items()}
         short = {t: k for t, k in short.items() if k > 0}
@@ -542,6 +555,7 @@ class GraphRun:
             warnings.warn(f'recorder did not receive within {self.timeout_s:g} s: {short} '
                           f'(at t = {hoist.t_s:.6f} s); the bag lacks them', RuntimeWarning,
                           stacklevel=3)
+        return sum(short.values())
 
     def _wait_matched(self, ex, hoist, ehs, sensor, recorder) -> None:
         deadline = time.monotonic() + self.timeout_s

@@ -167,6 +167,9 @@ class RecorderNode(Node):
         """Subscribe to every selected topic that has appeared (with a publisher) since."""
         if self.writer.closed:
             return
+        if self._regex is None and self.topic_names and \
+                all(t in self._subs or t in self._skipped for t in self.topic_names):
+            return  # an explicit list, all of it handled: nothing new can be selected
         for topic, types in self.get_topic_names_and_types():
             if topic in self._subs or topic in self._skipped or not self.selected(topic):
                 continue
