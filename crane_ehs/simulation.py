@@ -507,11 +507,9 @@ class GraphRun:
                     hoist, ehs, sensor)
 
             wall0 = time.perf_counter()
-            while not hoist.done:
-                # One sample at a time through the whole graph, so every message it causes
-                # is recorded at that sample's sim time.
-                if not hoist.step(1):
-                    break
+            # One sample at a time through the whole graph, so every message it causes is
+            # recorded at that sample's sim time.
+            while hoist.publish_next():
                 t_ns[0] = round(hoist.t_s * 1e9)
                 deadline = time.monotonic() + self.timeout_s
                 spins = 0

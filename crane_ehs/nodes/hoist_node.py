@@ -70,6 +70,8 @@ class HoistNode(Node):
         self.sim = HoistSimulator(self.model_params, self.scenario)
         self.dt_s = 1.0 / self.config.publish_rate_hz
         self.end_s = self.config.duration_s if self.config.duration_s > 0 else math.inf
+        self._end_pub_s = self.end_s - 0.5 * self.dt_s  # `done` once a sample reaches it
+        self._clock_every = self.config.clock_every_n
         self.published = 0
         #: ``/clock`` messages published so far (every ``clock_every_n``-th sample).
         self.clock_published = 0
@@ -98,7 +100,7 @@ class HoistNode(Node):
         if math.isinf(self.end_s):
             return self._k >= len(self._t) and \
                 self.sim.phase_index == len(self.sim.phase_sequence) - 1
-        return self._t_pub >= self.end_s - 0.5 * self.dt_s
+        return self._t_pub >= self._end_pub_s
 
     def _refill(self) -> bool:
         n = self.config.block_size
@@ -128,29 +130,31 @@ class HoistNode(Node):
         samples are published from that buffer, so a driver may publish one at a time.
         """
         n = self.config.block_size if n_samples is None else n_samples
-        every = self.config.clock_every_n
         sent = 0
-        while sent < n and not self.done:
-            if self._k >= len(self._t) and not self._refill():
-                break
-            i = self._k
-            t = self._t[i]
-            sec, nsec = self._stamps[i]
-            if self.published % every == 0:
-                clock = self._clock_stamp
-                clock.sec = sec
-                clock.nanosec = nsec
-                self._pub_clock.publish(self._clock_msg)
-                self.clock_published += 1
-            self._pub_js.publish(self._js.fill(sec, nsec, self._pos[i], self._vel[i],
-                                               self._eff[i]))
-            self.published += 1
-            self._k += 1
-            self._t_pub = t
+        while sent < n and self.publish_next():
             sent += 1
-        if sent:
-            self._diag.tick(self._t_pub)
         return sent
+
+    def publish_next(self) -> bool:
+        """Publish the next sample (``/clock`` when due, ``joint_states``); False when done."""
+        if self._t_pub >= self._end_pub_s or (
+                self._k >= len(self._t) and (self.done or not self._refill())):
+            return False
+        i = self._k
+        sec, nsec = self._stamps[i]
+        if self.published % self._clock_every == 0:
+            clock = self._clock_stamp
+            clock.sec = sec
+            clock.nanosec = nsec
+            self._pub_clock.publish(self._clock_msg)
+            self.clock_published += 1
+        self._pub_js.publish(self._js.fill(sec, nsec, self._pos[i], self._vel[i],
+                                           self._eff[i]))
+        self.published += 1
+        self._k = i + 1
+        self._t_pub = t = self._t[i]
+        self._diag.tick(t)
+        return True
 
     def _on_timer(self) -> None:
         now = time.monotonic()
