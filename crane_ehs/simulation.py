@@ -484,6 +484,7 @@ class GraphRun:
                 recorder.log_time_ns = lambda: t_ns[0]
 
             gate = ehs.gate
+            js_subscribers = 2 + (recorder is not None)
             count = writer.count if writer is not None else None
             energy = '/crane/ehs/energy'
 
@@ -512,7 +513,10 @@ class GraphRun:
             while hoist.publish_next():
                 t_ns[0] = round(hoist.t_s * 1e9)
                 deadline = time.monotonic() + self.timeout_s
-                spins = 0
+                # Each joint_states subscriber has a delivery to take: no need to ask before.
+                for _ in range(js_subscribers):
+                    ex.spin_once(timeout_sec=0.05)
+                spins = js_subscribers
                 while not caught_up():
                     ex.spin_once(timeout_sec=0.05)
                     spins += 1

@@ -71,6 +71,7 @@ class SensorNode(Node):
         self.pending_j = 0.0          # received but not yet applied
         self.rejected = 0
         self.samples_seen = 0
+        self._hook_joint = self.config.hook_joint
         self.energy_samples_seen = 0
         self.t_s: float | None = None
         self._hook_v: float | None = None
@@ -95,7 +96,7 @@ class SensorNode(Node):
     def on_joint_state(self, msg: JointState) -> None:
         """Advance the budget to this stamp; publish measurements it completed."""
         self.samples_seen += 1
-        t_s, _, vel = conversions.joint_sample(msg, self.config.hook_joint)
+        t_s, _, vel = conversions.joint_sample(msg, self._hook_joint)
         if not math.isfinite(t_s):
             return
         if self.t_s is None:
