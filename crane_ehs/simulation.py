@@ -405,7 +405,9 @@ class GraphRun:
     record : bool
         Run the recorder.
     timeout_s : float
-        Longest wall time to wait for consumers to catch up before declaring samples dropped.
+        Longest wall time to wait for consumers to catch up with one sample before declaring
+        its samples dropped (ehs_node, sensor_node) or its messages lost (recorder: counted
+        once, warned about, not waited for again).
     """
 
     def __init__(self, config: ChainConfig, out_dir: str | Path, *, executor: str = 'events',

@@ -3,8 +3,9 @@
 
 What ``ros2 bag record -s mcap`` does, in a node that also runs inside our own one-process
 graph: topics are discovered from the graph (``get_topic_names_and_types``, re-scanned every
-``rescan_period_s``), selected by the ``topics`` list and/or ``topic_regex`` (both empty: every
-topic except hidden ones), and subscribed raw -- the CDR bytes go to the bag untouched. Each
+``rescan_period_s`` until, with only a ``topics`` list, every listed topic is subscribed),
+selected by the ``topics`` list and/or ``topic_regex`` (both empty: every topic except hidden
+ones), and subscribed raw -- the CDR bytes go to the bag untouched. Each
 subscription's QoS is matched to the topic's publishers like rosbag2 does: RELIABLE only if
 every publisher offers it, TRANSIENT_LOCAL only if every publisher offers it, keep-last
 ``queue_depth``; their QoS profiles are stored as ``offered_qos_profiles`` and their announced
