@@ -249,6 +249,12 @@ class OfflineRun:
                     (hoist.phase_index < last_phase):
                 n = self.block_n if total_n is None else min(self.block_n, total_n - done_n)
                 s = hoist.advance(n, dt)
+                if total_n is None:
+                    # Stop with the first sample of the final idle phase, as hoist_node does.
+                    idle = np.flatnonzero(s.phase_index == last_phase)
+                    if idle.size:
+                        n = int(idle[0]) + 1
+                        s = s.head(n)
                 scale, off = cfg.ehs_node.angle_scale, cfg.ehs_node.angle_offset_rad
                 u, p, e = harvester.push_block(
                     s.t_s, scale * s.joint_position[:, joint] + off,

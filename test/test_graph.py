@@ -79,3 +79,17 @@ def test_diagnostics_report_each_node(runs):
     assert abs(float(hoist['energy_residual_frac'])) < 0.01
     sensor = next(v for n, v in seen.items() if n.startswith('sensor_node'))
     assert float(sensor['storage_voltage_v']) > 0
+
+
+def test_scenario_length_runs_cover_the_same_samples(tmp_path):
+    """Without --duration both chains stop at the first sample of the final idle phase."""
+    scen = tmp_path / 'short.yaml'
+    scen.write_text('name: short\nphases:\n  - {name: lift, motor: up, end: duration, '
+                    'duration_s: 0.8}\n')
+    cfg = ChainConfig.load(scenario=scen)
+    assert cfg.duration_s is None
+    graph = GraphRun(cfg, tmp_path / 'g').run()
+    offline = OfflineRun(cfg, tmp_path / 'o').run()
+    assert graph.samples == offline.samples
+    assert 800 <= graph.samples <= 802  # the phase ends at 0.8 s; the idle sample closes it
+    assert graph.energy_harvested_j == pytest.approx(offline.energy_harvested_j, rel=1e-9)

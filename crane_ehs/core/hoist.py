@@ -159,6 +159,11 @@ class HoistSamples:
             cols[f'{joint}_effort'] = self.joint_effort[:, j]
         return cols
 
+    def head(self, n: int) -> HoistSamples:
+        """The first ``n`` samples (views, no copies)."""
+        return type(self)(**{f.name: getattr(self, f.name)[:n]
+                             for f in dataclasses.fields(self)})
+
     @classmethod
     def concatenate(cls, parts: list[HoistSamples]) -> HoistSamples:
         """Join consecutive sample blocks."""

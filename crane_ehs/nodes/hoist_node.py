@@ -86,6 +86,7 @@ class HoistNode(Node):
         self._t: list[float] = []   # buffered samples not yet published, from index _k
         self._k = 0
         self._t_pub = 0.0
+        self._scenario_over = False
         if self.config.real_time_factor > 0:
             self.create_timer(min(0.01, self.config.block_size * self.dt_s), self._on_timer)
 
@@ -98,8 +99,7 @@ class HoistNode(Node):
     def done(self) -> bool:
         """True once ``duration_s`` has been published, or (duration 0) the scenario ended."""
         if math.isinf(self.end_s):
-            return self._k >= len(self._t) and \
-                self.sim.phase_index == len(self.sim.phase_sequence) - 1
+            return self._scenario_over and self._k >= len(self._t)
         return self._t_pub >= self._end_pub_s
 
     def _refill(self) -> bool:
@@ -108,9 +108,18 @@ class HoistNode(Node):
             n = min(n, int(round((self.end_s - self.sim.t_s) / self.dt_s)))
         if n <= 0:
             return False
+        if self._scenario_over:
+            return False
         w0 = time.perf_counter()
         s = self.sim.advance(n, self.dt_s)
         self._wall_used += time.perf_counter() - w0
+        if math.isinf(self.end_s):
+            # A scenario-length run ends with the first sample of the final idle phase, so the
+            # graph and the offline chain cover exactly the same samples.
+            idle = np.flatnonzero(s.phase_index == len(self.sim.phase_sequence) - 1)
+            if idle.size:
+                s = s.head(int(idle[0]) + 1)
+                self._scenario_over = True
         self._t = s.t_s.tolist()
         # Converted once per block rather than once per sample and field: stamps as
         # (sec, nanosec) rounded like conversions.time_from_s, rows as lists of floats.
