@@ -30,7 +30,6 @@ import warnings
 
 import numpy as np
 
-from crane_ehs import __version__
 from crane_ehs.core.budget import SensorNodeBudget, SensorNodeParams
 from crane_ehs.core.cycle import Scenario
 from crane_ehs.core.ehs import EhsParams, HarvesterStream
@@ -115,7 +114,6 @@ class ChainConfig:
     def provenance(self) -> dict[str, str]:
         """How the run was made, for the bag's custom_data / MCAP metadata."""
         return {
-            'crane_ehs_version': __version__,
             'config_file': str(self.path),
             'scenario_file': str(self.scenario_path),
             'duration_s': repr(self.duration_s or 'scenario'),
