@@ -39,21 +39,6 @@ NODES = [
     ('replay', 'crane_ehs.nodes.replay', [('', 'crane_ehs.nodes.replay:ReplayParams')]),
 ]
 
-#: Interfaces of nodes whose topics depend on what they record or play.
-EXTRA_TOPICS = {
-    'recorder': [
-        ('sub', '(selected by topics / topic_regex)', 'any (raw CDR)',
-         'QoS matched to the publishers; written to a rosbag2 MCAP bag, log time = the '
-         "node's clock (sim time with use_sim_time)"),
-    ],
-    'replay': [
-        ('pub', '(the recorded topics, remapped)', 'as recorded (raw CDR)',
-         'original timing / rate; QoS as the recorded publishers offered'),
-        ('pub', '/clock (parameter clock_topic)', 'rosgraph_msgs/msg/Clock',
-         'log time of the message about to be published [s]'),
-    ],
-}
-
 #: String-array parameters declared outside the dataclasses (ROS has no dataclass for them).
 EXTRA_PARAMS = {
     'recorder': [('topics', '[]', '', 'any', 'topics to record (relative names resolve in '
@@ -93,7 +78,7 @@ def node_reference() -> str:
         doc = (mod.__doc__ or '').strip().splitlines()
         if doc:
             out.append(doc[0].replace(f'``{exe}``: ', '').strip() + '\n')
-        topics = getattr(mod, 'TOPICS', EXTRA_TOPICS.get(exe, []))
+        topics = getattr(mod, 'TOPICS', [])
         if topics:
             out.append('| | topic | type | content |')
             out.append('|---|---|---|---|')

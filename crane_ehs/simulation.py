@@ -48,10 +48,8 @@ def node_section(path: str | Path, node: str) -> dict[str, Any]:
     import yaml
 
     data = yaml.safe_load(Path(path).read_text()) or {}
-    for key in (f'/**/{node}', f'{NAMESPACE}/{node}', f'/{node}', node, '/**'):
+    for key in (f'/**/{node}', f'{NAMESPACE}/{node}', f'/{node}', node):
         if key in data:
-            if key == '/**' and node not in ('*',):
-                continue
             return dict((data[key] or {}).get('ros__parameters', {}))
     return {}
 

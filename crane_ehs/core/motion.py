@@ -20,6 +20,7 @@ import dataclasses
 from typing import Any
 
 import numpy as np
+from scipy.integrate import cumulative_trapezoid
 
 from crane_ehs.core.budget import BudgetTrace, SensorNodeParams, run_budget
 from crane_ehs.core.ehs import EhsParams, HarvesterStream
@@ -62,13 +63,6 @@ class MotionMapping(Params):
         if self.scale == 0.0:
             msg = 'MotionMapping.scale = 0.0 is not allowed: the signal would vanish'
             raise ValueError(msg)
-
-
-def _integrate(t: np.ndarray, rate: np.ndarray) -> np.ndarray:
-    out = np.zeros_like(rate)
-    if t.size > 1:
-        out[1:] = np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t))
-    return out
 
 
 def sheave_motion(t: Any, angle: Any = None, rate: Any = None, *,
@@ -121,7 +115,7 @@ def sheave_motion(t: Any, angle: Any = None, rate: Any = None, *,
         rat = rat / m.sheave_radius_m
     ok &= np.isfinite(rat)
     ang = np.full(n, np.nan)
-    ang[ok] = _integrate(t_s[ok], rat[ok])
+    ang[ok] = cumulative_trapezoid(rat[ok], t_s[ok], initial=0.0)
     return t_s, ang, rat
 
 

@@ -48,7 +48,14 @@ from crane_ehs.core.params import Params, param
 from crane_ehs.nodes._params import ConfigError, declare_params
 from crane_ehs.nodes.common import run_node
 
-__all__ = ['RecorderNode', 'RecorderParams', 'main']
+__all__ = ['RecorderNode', 'RecorderParams', 'TOPICS', 'main']
+
+#: (direction, topic, type, content) — the node's interface, also rendered into the README.
+TOPICS = [
+    ('sub', '(selected by topics / topic_regex)', 'any (raw CDR)',
+     'QoS matched to the publishers; written to a rosbag2 MCAP bag, log time = the '
+     "node's clock (sim time with use_sim_time)"),
+]
 
 
 @dataclasses.dataclass(frozen=True)

@@ -40,7 +40,15 @@ from crane_ehs.core.params import Params, param
 from crane_ehs.nodes._params import ConfigError, declare_params
 from crane_ehs.nodes.common import run_node
 
-__all__ = ['ReplayNode', 'ReplayParams', 'main']
+__all__ = ['ReplayNode', 'ReplayParams', 'TOPICS', 'main']
+
+#: (direction, topic, type, content) — the node's interface, also rendered into the README.
+TOPICS = [
+    ('pub', '(the recorded topics, remapped)', 'as recorded (raw CDR)',
+     'original timing / rate; QoS as the recorded publishers offered'),
+    ('pub', '/clock (parameter clock_topic)', 'rosgraph_msgs/msg/Clock',
+     'log time of the message about to be published [s]'),
+]
 
 
 @dataclasses.dataclass(frozen=True)
