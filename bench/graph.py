@@ -10,6 +10,12 @@ The driver publishes one sample and spins until every subscriber has it, exactly
 `GraphRun` does. The difference between the two is what the physics, conversions and the
 bag writer cost.
 
+`simulate`'s nodes exchange the 1 kHz topics serialized (raw publish, `raw=True`
+subscriptions, fields read from the bytes), so they skip the Python message conversion the
+typed bare chain pays on every message. The same bare chain with raw publishers and
+subscriptions is measured too and printed as the floor: what the DDS transport and the
+executor alone cost.
+
     python bench/graph.py [--sim-s 10] [--executor events|single] [--offline-s 600]
 """
 
@@ -23,8 +29,11 @@ import time
 import numpy as np
 
 
-def bare_chain(n: int, executor: str) -> float:
-    """Steps per second of the bare middleware chain for ``n`` samples."""
+def bare_chain(n: int, executor: str, raw: bool = False) -> float:
+    """
+    Steps per second of the bare middleware chain for ``n`` samples (``raw``: messages
+    published and taken as bytes).
+    """
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node
@@ -53,6 +62,10 @@ def bare_chain(n: int, executor: str) -> float:
     pubs = [ehs.create_publisher(Float64, f'ehs/{k}', q) for k in ('voltage', 'power', 'energy')]
     cnt = {'ehs': 0, 'sensor_js': 0, 'sensor_e': 0, 'rec': 0}
     one = Float64(data=1.0)
+    if raw:
+        from rclpy.serialization import serialize_message
+
+        one = serialize_message(one)
 
     def on_js(_m):
         cnt['ehs'] += 1
@@ -64,9 +77,9 @@ def bare_chain(n: int, executor: str) -> float:
             cnt[key] += 1
         return cb
 
-    ehs.create_subscription(JointState, 'joint_states', on_js, q)
-    sensor.create_subscription(JointState, 'joint_states', bump('sensor_js'), q)
-    sensor.create_subscription(Float64, 'ehs/energy', bump('sensor_e'), q)
+    ehs.create_subscription(JointState, 'joint_states', on_js, q, raw=raw)
+    sensor.create_subscription(JointState, 'joint_states', bump('sensor_js'), q, raw=raw)
+    sensor.create_subscription(Float64, 'ehs/energy', bump('sensor_e'), q, raw=raw)
     kept = []
 
     def on_raw(m):
@@ -88,13 +101,24 @@ def bare_chain(n: int, executor: str) -> float:
     z = np.zeros(len(JOINT_NAMES))
     js = conversions.joint_state(0.0, JOINT_NAMES, z, z, z)  # prebuilt: only stamps change
     clk = Clock()
+    if raw:  # serialized up front (as simulate does per block), published as bytes
+        from crane_ehs.cdr import JointStateEncoder, encode_clock
+
+        t_ns = np.arange(1, n + 1, dtype=np.int64) * 1_000_000
+        zz = np.zeros((n, len(JOINT_NAMES)))
+        js_raw = JointStateEncoder(JOINT_NAMES).encode(t_ns, zz, zz, zz)
+        clk_raw = encode_clock(t_ns)
     t0 = time.perf_counter()
     for k in range(1, n + 1):
-        stamp = conversions.time_from_ns(k * 1_000_000)
-        clk.clock = stamp
-        js.header.stamp = stamp
-        pc.publish(clk)
-        pj.publish(js)
+        if raw:
+            pc.publish(clk_raw[k - 1])
+            pj.publish(js_raw[k - 1])
+        else:
+            stamp = conversions.time_from_ns(k * 1_000_000)
+            clk.clock = stamp
+            js.header.stamp = stamp
+            pc.publish(clk)
+            pj.publish(js)
         want = 5 * k
         while cnt['ehs'] < k or cnt['sensor_js'] < k or cnt['sensor_e'] < k or \
                 cnt['rec'] < want:
@@ -120,23 +144,29 @@ def main() -> None:
     n = int(round(a.sim_s * 1000))
     print(f'load average before: {os.getloadavg()[0]:.2f} (2 cores)')
     cfg = ChainConfig.load(duration_s=a.sim_s)
-    bare, sim, rtf, dropped = [], [], [], 0
-    # Interleaved repeats: both see the same machine state; the best of each is reported
+    bare, floor, sim, rtf, dropped = [], [], [], [], 0
+    # Interleaved repeats: all see the same machine state; the best of each is reported
     # (the machine is shared, so the minimum time is the least disturbed measurement).
     for _ in range(a.repeat):
         bare.append(bare_chain(n, a.executor))
+        floor.append(bare_chain(n, a.executor, raw=True))
         with tempfile.TemporaryDirectory() as d:
             r = GraphRun(cfg, d, executor=a.executor).run()
         sim.append(r.samples / r.wall_s)
         rtf.append(r.real_time_factor)
         dropped += r.samples_dropped
-    b, g = max(bare), max(sim)
-    print(f'bare middleware chain ({a.executor} executor): best {b:8.0f} steps/s '
-          f'({1e6 / b:.0f} us/step); all: {", ".join(f"{x:.0f}" for x in bare)}')
-    print(f'crane-ehs simulate (graph):         best {g:8.0f} steps/s '
-          f'({1e6 / g:.0f} us/step); all: {", ".join(f"{x:.0f}" for x in sim)}')
-    print(f'simulate / bare time ratio: {b / g:.2f} (target <= 1.5); real-time factor '
-          f'{max(rtf):.2f} (target >= 3); coupling samples dropped: {dropped}')
+    b, f, g = max(bare), max(floor), max(sim)
+
+    def line(label, best, all_):
+        print(f'{label:<44} best {best:8.0f} steps/s ({1e6 / best:4.0f} us/step); '
+              f'all: {", ".join(f"{x:.0f}" for x in all_)}')
+
+    line(f'bare middleware chain ({a.executor} executor)', b, bare)
+    line('bare chain, serialized messages (floor)', f, floor)
+    line('crane-ehs simulate (graph)', g, sim)
+    print(f'simulate / bare time ratio: {b / g:.2f} (target <= 1.5); simulate / floor '
+          f'{f / g:.2f}; real-time factor {max(rtf):.2f} (target >= 3); coupling samples '
+          f'dropped: {dropped}')
     cfg = ChainConfig.load(duration_s=a.offline_s)
     best = None
     for _ in range(a.repeat):

@@ -1,5 +1,5 @@
 """
-Vectorised CDR encoding of the high-rate messages for offline recording.
+CDR encoding and decoding of the high-rate messages without building rclpy messages.
 
 The offline chain writes hours of 1 kHz data; building and serialising one rclpy message per
 sample costs ≈ 25 µs for a JointState, which would dominate the run. Messages whose layout is
@@ -9,6 +9,12 @@ written at their offsets. The layout follows the OMG XCDR1 little-endian rules r
 (encapsulation ``00 01 00 00``, primitives aligned to their size relative to the end of the
 4-byte encapsulation header, strings as ``uint32`` length including the NUL). Padding bytes are
 zero. ``test/test_cdr.py`` checks every encoding deserialises with rclpy to the same message.
+
+The in-process graph exchanges the 1 kHz coupling topics as serialized messages (raw publish,
+``raw=True`` subscriptions) for the same reason: converting a JointState between Python and C
+costs ≈ 6 µs to publish and ≈ 12 µs per subscriber to take, while the nodes need a stamp and
+two doubles. :class:`JointSampleDecoder` reads those straight from the bytes and
+:func:`float64_bytes` / :func:`float64_value` handle ``std_msgs/Float64``.
 """
 
 from __future__ import annotations
@@ -18,9 +24,34 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ['JointStateEncoder', 'encode_clock', 'encode_float64', 'split_stamps']
+__all__ = ['JointSampleDecoder', 'JointStateEncoder', 'encode_clock', 'encode_float64',
+           'float64_bytes', 'float64_value', 'split_stamps']
 
 _HDR = b'\x00\x01\x00\x00'
+
+
+_F64_LE = struct.Struct('<d')
+_F64_BE = struct.Struct('>d')
+_U32_LE = struct.Struct('<I')
+
+
+def float64_bytes(value: float) -> bytes:
+    """CDR of one ``std_msgs/Float64`` (12 bytes, little-endian)."""
+    return _HDR + _F64_LE.pack(value)
+
+
+def float64_value(data: bytes) -> float | None:
+    """
+    ``data`` of a serialized ``std_msgs/Float64``; ``None`` if the bytes are not one
+    (wrong length or encapsulation).
+    """
+    if len(data) < 12 or data[0] != 0:
+        return None
+    if data[1] == 1:  # CDR little-endian
+        return _F64_LE.unpack_from(data, 4)[0]
+    if data[1] == 0:  # CDR big-endian
+        return _F64_BE.unpack_from(data, 4)[0]
+    return None
 
 
 def split_stamps(t_ns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -119,3 +150,123 @@ class JointStateEncoder:
             a = np.ascontiguousarray(arr, dtype='<f8').reshape(m, self.n)
             buf[:, at:at + 8 * self.n] = a.view(np.uint8).reshape(m, 8 * self.n)
         return _rows(buf)
+
+
+class JointSampleDecoder:
+    """
+    ``(t_s, position, velocity)`` of one joint straight from serialized
+    ``sensor_msgs/JointState`` bytes.
+
+    A stream from one publisher keeps its frame id, joint names and array lengths, so the
+    layout is worked out once (the whole message checked) and reused while the bytes of the
+    frame id and names, the array lengths and the total size stay the same; each message then
+    costs one slice comparison and one ``unpack``. Anything the fast path does not cover —
+    big-endian or XCDR2 encapsulation, an empty position or velocity array whose padding is
+    ambiguous, bytes that do not add up to a JointState — returns ``None`` so the caller can
+    fall back to full deserialisation; the decoder never guesses.
+
+    Parameters
+    ----------
+    joint : str
+        The joint to read.
+    """
+
+    def __init__(self, joint: str):
+        self.joint = joint
+        self._names_end = 0
+        self._key: bytes | None = None  # frame id + names bytes of the learnt layout
+        self._size = 0
+        self._unpack = None
+        self._counts: tuple[int, ...] = ()
+        # Where the three array lengths and the joint's position / velocity (None: absent)
+        # sit in the unpacked tuple.
+        self._slots: tuple[int | None, ...] = (0, 0, 0, None, None)
+
+    def decode(self, data: bytes) -> tuple[float, float | None, float | None] | None:
+        """
+        ``(t_s, position, velocity)`` like :func:`crane_ehs.conversions.joint_sample`
+        (``None`` values if the joint is absent), or ``None`` if the fast path does not apply.
+        """
+        if data[12:self._names_end] != self._key or len(data) != self._size or \
+                data[1] != 1 or data[0]:
+            if not self._learn(data):
+                return None
+        v = self._unpack(data, 4)
+        i0, i1, i2, ip, iv = self._slots
+        if (v[i0], v[i1], v[i2]) != self._counts:
+            if not self._learn(data):
+                return None
+            v = self._unpack(data, 4)
+            i0, i1, i2, ip, iv = self._slots
+        return (v[0] + v[1] * 1e-9, None if ip is None else v[ip],
+                None if iv is None else v[iv])
+
+    def _learn(self, data: bytes) -> bool:
+        """Work out the layout of ``data``; False if the fast path does not cover it."""
+        self._key = None
+        try:
+            return self._parse(data)
+        except (struct.error, UnicodeDecodeError, ValueError):
+            return False
+
+    def _parse(self, data: bytes) -> bool:
+        size = len(data)
+        if size < 16 or data[:2] != b'\x00\x01':  # CDR little-endian only
+            return False
+
+        def align(off: int, k: int) -> int:
+            return off + (-(off - 4) % k)
+
+        def string(off: int) -> tuple[str, int]:
+            off = align(off, 4)
+            (n,) = _U32_LE.unpack_from(data, off)
+            if n == 0 or off + 4 + n > size or data[off + 3 + n] != 0:
+                raise ValueError('bad string')
+            return data[off + 4:off + 3 + n].decode(), off + 4 + n
+
+        _, off = string(12)  # frame_id
+        off = align(off, 4)
+        (n_names,) = _U32_LE.unpack_from(data, off)
+        off += 4
+        if 4 * n_names > size:
+            raise ValueError('bad name count')
+        names = []
+        for _ in range(n_names):
+            name, off = string(off)
+            names.append(name)
+        names_end = off
+        index = names.index(self.joint) if self.joint in names else None
+        counts, count_at, value_at = [], [], []
+        for k in range(3):  # position, velocity, effort
+            off = align(off, 4)
+            (n,) = _U32_LE.unpack_from(data, off)
+            counts.append(n)
+            count_at.append(off)
+            off += 4
+            if n == 0:
+                if k < 2 and (off - 4) % 8:
+                    return False  # the next count's padding depends on the serializer
+                if k == 2 and size == align(off, 8):
+                    off = size  # the serializer aligned for the (absent) elements
+                continue
+            off = align(off, 8)
+            if k < 2 and index is not None and index < n:
+                value_at.append((off + 8 * index, 'd', ('pos', 'vel')[k]))
+            off += 8 * n
+            if off > size:
+                return False
+        if off != size:
+            return False
+        fields = sorted([(c, 'I', f'n{k}') for k, c in enumerate(count_at)] + value_at)
+        fmt, at = '<iI', 12
+        for where, code, _ in fields:
+            fmt += f'{where - at}x{code}'
+            at = where + struct.calcsize(code)
+        slot = {label: 2 + i for i, (_, _, label) in enumerate(fields)}
+        self._unpack = struct.Struct(fmt).unpack_from
+        self._counts = tuple(counts)
+        self._slots = (slot['n0'], slot['n1'], slot['n2'], slot.get('pos'), slot.get('vel'))
+        self._size = size
+        self._names_end = names_end
+        self._key = data[12:names_end]
+        return True

@@ -37,10 +37,13 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Float64
 
+from crane_ehs.cdr import JointSampleDecoder
+
 __all__ = [
     'battery_from_budget', 'battery_from_storage', 'battery_state', 'clock', 'diagnostic_array',
     'float64', 'hook_imu', 'joint_state',
-    'JointStateBuilder', 'stamp_to_s', 'time_from_s', 'time_from_ns', 'joint_sample',
+    'JointSampleReader', 'JointStateBuilder', 'stamp_to_s', 'time_from_s', 'time_from_ns',
+    'joint_sample',
 ]
 
 _NS = 1_000_000_000
@@ -137,6 +140,38 @@ def joint_sample(msg: JointState, joint: str) -> tuple[float, float | None, floa
     position, velocity = msg.position, msg.velocity
     return (t_s, position[i] if i < len(position) else None,
             velocity[i] if i < len(velocity) else None)
+
+
+class JointSampleReader:
+    """
+    ``(t_s, position, velocity)`` of one joint from a ``sensor_msgs/JointState`` or from its
+    serialized bytes (a ``raw=True`` subscription).
+
+    Bytes go through :class:`crane_ehs.cdr.JointSampleDecoder` (≈ 1 µs) and, where its fast
+    path does not apply, through full deserialisation; the answer is the same either way
+    (``test/test_cdr.py``). Returns ``None`` for bytes that are not a JointState at all.
+    """
+
+    def __init__(self, joint: str):
+        self.joint = joint
+        self._decode = JointSampleDecoder(joint).decode
+
+    def __call__(self, msg: JointState | bytes) -> tuple[float, float | None,
+                                                        float | None] | None:
+        """The sample, ``None`` values where the joint is absent; ``None`` if unreadable."""
+        if isinstance(msg, JointState):
+            return joint_sample(msg, self.joint)
+        data = msg if type(msg) is bytes else bytes(msg)
+        sample = self._decode(data)
+        if sample is not None:
+            return sample
+        from rclpy.serialization import deserialize_message
+
+        try:
+            full = deserialize_message(data, JointState)
+        except Exception:  # noqa: BLE001 - whatever the bytes were, they are not a sample
+            return None
+        return joint_sample(full, self.joint)
 
 
 def float64(value: float) -> Float64:

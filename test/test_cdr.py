@@ -1,5 +1,10 @@
 """The vectorised CDR encodings deserialise with rclpy to exactly the intended messages."""
 
+import math
+import struct
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
 
@@ -11,7 +16,14 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
 from crane_ehs import conversions  # noqa: E402
-from crane_ehs.cdr import JointStateEncoder, encode_clock, encode_float64  # noqa: E402
+from crane_ehs.cdr import (  # noqa: E402
+    JointSampleDecoder,
+    JointStateEncoder,
+    encode_clock,
+    encode_float64,
+    float64_bytes,
+    float64_value,
+)
 
 
 @pytest.mark.parametrize('names,frame', [
@@ -43,3 +55,74 @@ def test_float64_and_clock_match_rclpy():
         msg = Clock(clock=conversions.time_from_ns(int(t)))
         assert deserialize_message(blob, Clock) == msg
         assert blob == serialize_message(msg)
+
+
+def _same(a, b):
+    """Equal samples, NaN equal to NaN."""
+    if a is None or b is None:
+        return a is b
+    return all(x is y if x is None or y is None else
+               (x == y or (math.isnan(x) and math.isnan(y))) for x, y in zip(a, b))
+
+
+_name = st.text(st.characters(blacklist_categories=('Cs',), blacklist_characters='\x00'),
+                max_size=12)
+_value = st.floats(allow_nan=True, allow_infinity=True)
+
+
+@st.composite
+def _joint_states(draw):
+    names = draw(st.lists(_name, max_size=6))
+    n = len(names)
+    msg = JointState()
+    msg.header.frame_id = draw(_name)
+    msg.header.stamp = conversions.time_from_ns(draw(st.integers(0, 2**31 * 10**9 - 1)))
+    msg.name = names
+    for field in ('position', 'velocity', 'effort'):
+        setattr(msg, field, draw(st.lists(_value, min_size=max(0, n - 1), max_size=n + 1)
+                                 | st.just([])))
+    return msg
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(_joint_states(), min_size=1, max_size=4), st.data())
+def test_reader_on_bytes_equals_joint_sample_on_the_message(msgs, data):
+    # One reader over a stream whose layout may change from message to message (its cached
+    # layout must never answer for another), joint drawn from the names or absent.
+    names = [nm for m in msgs for nm in m.name] + ['bottom_block_sheave']
+    joint = data.draw(st.sampled_from(names))
+    read = conversions.JointSampleReader(joint)
+    for msg in msgs + msgs[::-1]:
+        blob = serialize_message(msg)
+        assert _same(read(blob), conversions.joint_sample(msg, joint))
+        assert _same(read(msg), conversions.joint_sample(msg, joint))
+
+
+def test_reader_fast_path_handles_the_hoist_stream_and_rejects_junk():
+    names = ['motor_rotor', 'clutch', 'gear_input', 'drum', 'girder', 'drum_axle', 'load',
+             'bottom_block', 'bottom_block_sheave']
+    rng = np.random.default_rng(3)
+    t_ns = np.arange(1, 51, dtype=np.int64) * 1_000_000
+    pos, vel, eff = (rng.normal(size=(50, 9)) for _ in range(3))
+    blobs = JointStateEncoder(names).encode(t_ns, pos, vel, eff)
+    dec = JointSampleDecoder('bottom_block_sheave')
+    for i, blob in enumerate(blobs):  # all on the fast path, not through rclpy
+        assert dec.decode(blob) == (t_ns[i] * 1e-9, pos[i, 8], vel[i, 8])
+    read = conversions.JointSampleReader('bottom_block_sheave')
+    blob = blobs[0]
+    for k in range(len(blob)):  # every truncation is unreadable, never a wrong sample
+        assert read(blob[:k]) is None, k
+    assert read(b'\x00\x07\x00\x00' + blob[4:]) is None or \
+        read(b'\x00\x07\x00\x00' + blob[4:]) == read(blob)  # other encapsulations: not guessed
+    assert read(b'garbage') is None
+    assert read(bytearray(blob)) == read(blob)
+
+
+def test_float64_bytes_roundtrip():
+    for v in (0.0, -1.5, 1e-300, math.inf, 7.0e9):
+        b = float64_bytes(v)
+        assert b == serialize_message(Float64(data=v))
+        assert float64_value(b) == v
+    assert math.isnan(float64_value(float64_bytes(math.nan)))
+    assert float64_value(b'\x00\x01\x00\x00') is None
+    assert float64_value(b'\x00\x00\x00\x00' + struct.pack('>d', 2.5)) == 2.5

@@ -17,6 +17,7 @@ def test_sequence_with_every_defect_counts_exactly():
         (0.002, math.nan, 1.0, Verdict.NONFINITE),
         (0.002, 0.002, math.inf, Verdict.NONFINITE),
         (0.002, None, None, Verdict.MISSING_JOINT),
+        (None, None, None, Verdict.MALFORMED),
         (0.002, 0.002, 1.0, Verdict.ACCEPT),
         (0.200, 0.2, 1.0, Verdict.RESYNC),
         (0.201, 0.201, 1.0, Verdict.ACCEPT),
@@ -26,9 +27,9 @@ def test_sequence_with_every_defect_counts_exactly():
     assert g.counts == {
         'accepted': 4, 'resynced_after_gap': 1, 'rejected_nonfinite': 2,
         'rejected_duplicate_stamp': 1, 'rejected_reordered_stamp': 1,
-        'rejected_missing_joint': 1,
+        'rejected_missing_joint': 1, 'rejected_malformed': 1,
     }
-    assert g.rejected == 5 and g.accepted == 5 and g.seen == len(seq)
+    assert g.rejected == 6 and g.accepted == 5 and g.seen == len(seq)
     assert g.last_t_s == 0.201
 
 

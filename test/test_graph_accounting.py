@@ -10,6 +10,10 @@ import pytest
 
 pytest.importorskip('rclpy')
 
+from rclpy.serialization import deserialize_message  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+
 from crane_ehs import conversions  # noqa: E402
 from crane_ehs.bag import BagReader  # noqa: E402
 from crane_ehs.core.hoist import JOINT_NAMES, HoistSimulator  # noqa: E402
@@ -54,6 +58,9 @@ class _Stub:
         self.sent = []
 
     def publish(self, msg):
+        # The hoist publishes serialized messages: read them back as a subscriber would.
+        typ = JointState if len(msg) > 12 else Clock
+        msg = deserialize_message(msg, typ)
         self.sent.append((_stamp_ns(msg), list(getattr(msg, 'position', []))))
 
 

@@ -7,6 +7,7 @@ import pytest
 
 pytest.importorskip('rclpy')
 
+from rclpy.serialization import serialize_message  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
@@ -21,13 +22,19 @@ def _js(t, pos, vel, name='bottom_block_sheave'):
     return conversions.joint_state(t, ['load', name], [0.0, pos], [0.0, vel], [0.0, 0.0])
 
 
-def test_rejects_bad_samples_with_exact_counts(ros_context):
+@pytest.mark.parametrize('serialized', [False, True], ids=['message', 'bytes'])
+def test_rejects_bad_samples_with_exact_counts(ros_context, serialized):
+    # The node's subscription delivers bytes (raw); typed messages are accepted as well.
     node = make_node(EhsNode, context=ros_context, params={'max_gap_s': 0.05})
+    take = node.on_joint_state
+    if serialized:
+        def take(m):
+            node.on_joint_state(serialize_message(m))
     try:
         w = 1.5
         good = [(k * 1e-3, w * k * 1e-3, w) for k in range(1, 201)]
         for t, a, r in good[:100]:
-            node.on_joint_state(_js(t, a, r))
+            take(_js(t, a, r))
         bad = [
             _js(good[99][0], good[99][1], w),                  # duplicate stamp
             _js(good[50][0], good[50][1], w),                  # reordered
@@ -36,22 +43,25 @@ def test_rejects_bad_samples_with_exact_counts(ros_context):
             _js(good[99][0] + 5e-4, 0.1, w, name='wrong'),     # missing joint
         ]
         for m in bad:
-            node.on_joint_state(m)
+            take(m)
+        if serialized:
+            node.on_joint_state(b'\x00\x01\x00\x00 not a JointState')
         for t, a, r in good[100:]:
-            node.on_joint_state(_js(t, a, r))
+            take(_js(t, a, r))
         c = node.gate.counts
         assert c['accepted'] == 200 and c['resynced_after_gap'] == 0
         assert c['rejected_duplicate_stamp'] == 1
         assert c['rejected_reordered_stamp'] == 1
         assert c['rejected_nonfinite'] == 2
         assert c['rejected_missing_joint'] == 1
+        assert c['rejected_malformed'] == serialized
         assert math.isfinite(node.harvester.voltage_v)
         # The bad samples changed nothing: same energy as the clean stream offline.
         t, a, r = (np.array(v) for v in zip(*good))
         ref = harvest_trajectory(t, a, r)
         assert node.harvester.energy_j == pytest.approx(ref['energy_j'][-1], rel=1e-9)
         # A gap longer than max_gap_s resyncs instead of integrating across it.
-        node.on_joint_state(_js(1.0, 1.5, w))
+        take(_js(1.0, 1.5, w))
         assert node.gate.counts['resynced_after_gap'] == 1
         status = node._status()
         assert status['values']['rejected_nonfinite'] == 2 and status['level'] == 1

@@ -6,6 +6,7 @@ import pytest
 
 pytest.importorskip('rclpy')
 
+from rclpy.serialization import serialize_message  # noqa: E402
 from sensor_msgs.msg import BatteryState, Imu  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
 
@@ -26,21 +27,25 @@ def test_energy_reaches_budget_exactly_once_and_measurements_are_published(graph
     assert graph.spin_until(lambda: node._pub_meas.get_subscription_count() >= 1)
     e, de, n = 0.0, 1e-7, 1000  # 100 uW for 1 s at 1 kHz
     # Interleave the two streams in both orders: the budget must see each increment once.
+    # Odd samples as messages, even ones serialized (what the raw subscriptions deliver).
     for k in range(1, n + 1):
         if k % 2:
             e += de
             node.on_energy(Float64(data=e))
             node.on_joint_state(_js(k * 1e-3, 0.02 * k * 1e-3))
         else:
-            node.on_joint_state(_js(k * 1e-3, 0.02 * k * 1e-3))
+            node.on_joint_state(serialize_message(_js(k * 1e-3, 0.02 * k * 1e-3)))
             e += de
-            node.on_energy(Float64(data=e))
+            node.on_energy(serialize_message(Float64(data=e)))
     node.on_energy(Float64(data=math.nan))   # rejected, counted
     node.on_energy(Float64(data=-1.0))       # rejected, counted
+    node.on_energy(b'\x00\x01')              # unreadable: rejected, counted
+    node.on_joint_state(b'junk')             # unreadable: ignored, counted
+    assert node.unreadable == 1
     led = node.budget.ledger()
     assert led['harvested_j'] + node.pending_j == pytest.approx(e, rel=1e-12)
     assert node.pending_j <= de * 1.0000001
-    assert node.rejected == 2
+    assert node.rejected == 3
     done = node.budget.measurements_done
     assert done == pytest.approx(1.0 / 0.05, abs=1)  # powered from the start (3.3 V)
     assert graph.spin_until(lambda: len(meas.messages) >= done)

@@ -27,6 +27,8 @@ class Verdict(str, Enum):
     DUPLICATE = 'rejected_duplicate_stamp'
     REORDERED = 'rejected_reordered_stamp'
     MISSING_JOINT = 'rejected_missing_joint'
+    #: The message could not be read at all (``t_s`` is ``None``).
+    MALFORMED = 'rejected_malformed'
 
 
 @dataclasses.dataclass
@@ -58,14 +60,17 @@ class SampleGate:
     def admit(self, t_s: float | None, angle_rad: float | None,
               rate_rad_per_s: float | None) -> Verdict:
         """
-        Classify one sample and count it; ``None`` values mean the joint was absent.
+        Classify one sample and count it; ``None`` angle or rate means the joint was absent,
+        ``None`` stamp that the message could not be read.
 
         Returns
         -------
         Verdict
             ``ACCEPT`` or ``RESYNC`` for usable samples, a ``rejected_*`` verdict otherwise.
         """
-        if angle_rad is None or rate_rad_per_s is None or t_s is None:
+        if t_s is None:
+            verdict = Verdict.MALFORMED
+        elif angle_rad is None or rate_rad_per_s is None:
             verdict = Verdict.MISSING_JOINT
         elif not (math.isfinite(t_s) and math.isfinite(angle_rad)
                   and math.isfinite(rate_rad_per_s)):

@@ -15,10 +15,15 @@ Publishes
 ``ehs/energy`` (std_msgs/Float64) cumulative harvested energy [J]
 ``/diagnostics`` accepted / rejected sample counts by cause, resyncs, harvester state.
 
-Bad samples — NaN or infinite values, stamps that repeat or go back, a missing joint — are
-rejected, logged (throttled) and counted; no output is published for them, so they never turn
-into NaN outputs. After a gap longer than ``max_gap_s`` the harvester resynchronises: the gap is
-not integrated, the beam state is kept.
+The stream is taken serialized (``raw=True``) and the one joint read straight from the bytes
+(:class:`crane_ehs.conversions.JointSampleReader`), and the outputs are published serialized:
+the messages on the wire are ordinary JointState / Float64, without the cost of building
+Python message objects at 1 kHz.
+
+Bad samples — NaN or infinite values, stamps that repeat or go back, a missing joint, bytes
+that are not a JointState — are rejected, logged (throttled) and counted; no output is
+published for them, so they never turn into NaN outputs. After a gap longer than ``max_gap_s``
+the harvester resynchronises: the gap is not integrated, the beam state is kept.
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
 from crane_ehs import conversions
+from crane_ehs.cdr import float64_bytes
 from crane_ehs.core.ehs import EhsParams, HarvesterStream
 from crane_ehs.core.ingest import SampleGate, Verdict
 from crane_ehs.nodes._params import declare_params
@@ -46,7 +52,7 @@ TOPICS = [
     ('pub', 'ehs/energy', 'std_msgs/msg/Float64', 'cumulative harvested energy [J]'),
     ('pub', '/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray',
      'accepted / rejected samples by cause (nonfinite, duplicate stamp, reordered stamp, '
-     'missing joint), resyncs after gaps, harvester state'),
+     'missing joint, malformed), resyncs after gaps, harvester state'),
 ]
 
 
@@ -65,19 +71,22 @@ class EhsNode(Node):
         self._pub_e = self.create_publisher(Float64, 'ehs/energy', qos)
         self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
         self.create_subscription(JointState, self.config.joint_states_topic, self.on_joint_state,
-                                 qos)
+                                 qos, raw=True)
         self._scale = self.config.angle_scale
         self._offset = self.config.angle_offset_rad
         self._joint = self.config.joint_name
-        self._out = Float64()
+        self._read = conversions.JointSampleReader(self._joint)
         #: Samples answered so far: one message on each of the three outputs per sample.
         self.published = 0
         #: Highest power published so far [W].
         self.peak_power_w = 0.0
 
-    def on_joint_state(self, msg: JointState) -> None:
-        """Admit one sample, advance the harvester to it, publish the outputs."""
-        t_s, pos, vel = conversions.joint_sample(msg, self._joint)
+    def on_joint_state(self, msg: JointState | bytes) -> None:
+        """
+        Admit one sample (a JointState or its serialized bytes), advance the harvester to it,
+        publish the outputs.
+        """
+        t_s, pos, vel = self._read(msg) or (None, None, None)
         verdict = self.gate.admit(t_s, pos, vel)
         if verdict is Verdict.RESYNC:
             self.get_logger().warning(
@@ -85,21 +94,19 @@ class EhsNode(Node):
                 'resynchronising', throttle_duration_sec=5.0)
             self.harvester.resync()
         elif verdict is not Verdict.ACCEPT:
+            at = f't = {t_s:.6f} s' if t_s is not None else 'unreadable message'
             self.get_logger().warning(
-                f'{verdict.value.replace("_", " ")} (joint {self._joint!r}, t = {t_s:.6f} s); '
+                f'{verdict.value.replace("_", " ")} (joint {self._joint!r}, {at}); '
                 f'{self.gate.rejected} rejected so far', throttle_duration_sec=5.0)
             return
         h = self.harvester
         h.push(t_s, self._scale * pos + self._offset, self._scale * vel)
-        out = self._out  # reused: publish() serialises before returning
-        out.data = h.voltage_v
-        self._pub_u.publish(out)
-        p = out.data = h.power_w
-        self._pub_p.publish(out)
+        self._pub_u.publish(float64_bytes(h.voltage_v))
+        p = h.power_w
+        self._pub_p.publish(float64_bytes(p))
         if p > self.peak_power_w:
             self.peak_power_w = p
-        out.data = h.energy_j
-        self._pub_e.publish(out)
+        self._pub_e.publish(float64_bytes(h.energy_j))
         self.published += 1
         self._diag.tick(t_s)
 

@@ -15,6 +15,9 @@ Publishes
 Pacing: with ``real_time_factor`` > 0 a wall timer keeps sim time at ``real_time_factor`` ×
 wall time; with 0 the node publishes only when :meth:`HoistNode.step` is called (the in-process
 ``crane-ehs simulate`` driver does that as fast as the consumers keep up).
+
+Each block of samples is serialized at once (:mod:`crane_ehs.cdr`) and published as bytes;
+subscribers receive ordinary messages.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from crane_ehs import conversions
+from crane_ehs.cdr import JointStateEncoder, encode_clock
 from crane_ehs.core.cycle import Scenario
 from crane_ehs.core.hoist import JOINT_NAMES, HoistParams, HoistSimulator
 from crane_ehs.nodes._params import ConfigError, declare_params
@@ -75,9 +78,7 @@ class HoistNode(Node):
         self.published = 0
         #: ``/clock`` messages published so far (every ``clock_every_n``-th sample).
         self.clock_published = 0
-        self._js = conversions.JointStateBuilder(JOINT_NAMES)
-        self._clock_msg = Clock()
-        self._clock_stamp = self._clock_msg.clock  # refilled in place, like the JointState
+        self._js = JointStateEncoder(JOINT_NAMES)
         self._pub_js = self.create_publisher(JointState, 'joint_states', coupling_qos())
         self._pub_clock = self.create_publisher(Clock, '/clock', 10)
         self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
@@ -121,13 +122,12 @@ class HoistNode(Node):
                 s = s.head(int(idle[0]) + 1)
                 self._scenario_over = True
         self._t = s.t_s.tolist()
-        # Converted once per block rather than once per sample and field: stamps as
-        # (sec, nanosec) rounded like conversions.time_from_s, rows as lists of floats.
-        sec, nsec = np.divmod(np.round(s.t_s * 1e9).astype(np.int64), 1_000_000_000)
-        self._stamps = list(zip(sec.tolist(), nsec.tolist()))
-        self._pos = s.joint_position.tolist()
-        self._vel = s.joint_velocity.tolist()
-        self._eff = s.joint_effort.tolist()
+        # Serialized once per block (numpy), published as bytes: stamps rounded to the
+        # nearest nanosecond like conversions.time_from_s.
+        t_ns = np.round(s.t_s * 1e9).astype(np.int64)
+        self._js_cdr = self._js.encode(t_ns, s.joint_position, s.joint_velocity,
+                                       s.joint_effort)
+        self._clock_cdr = encode_clock(t_ns)
         self._k = 0
         return True
 
@@ -150,15 +150,10 @@ class HoistNode(Node):
                 self._k >= len(self._t) and (self.done or not self._refill())):
             return False
         i = self._k
-        sec, nsec = self._stamps[i]
         if self.published % self._clock_every == 0:
-            clock = self._clock_stamp
-            clock.sec = sec
-            clock.nanosec = nsec
-            self._pub_clock.publish(self._clock_msg)
+            self._pub_clock.publish(self._clock_cdr[i])
             self.clock_published += 1
-        self._pub_js.publish(self._js.fill(sec, nsec, self._pos[i], self._vel[i],
-                                           self._eff[i]))
+        self._pub_js.publish(self._js_cdr[i])
         self.published += 1
         self._k = i + 1
         self._t_pub = t = self._t[i]

@@ -16,6 +16,9 @@ Publishes
     completed — only when the node had the energy to make it.
 ``/diagnostics`` measurements made and missed, output state, energy account.
 
+Both subscriptions take the messages serialized (``raw=True``) and read the few numbers they
+need from the bytes; typed messages passed to the callbacks work too.
+
 Time: energy increments are applied when the next stamped joint sample advances time, so the
 budget sees every joule exactly once whatever the arrival order of the two streams.
 """
@@ -29,6 +32,7 @@ from sensor_msgs.msg import BatteryState, Imu, JointState
 from std_msgs.msg import Float64
 
 from crane_ehs import conversions
+from crane_ehs.cdr import float64_value
 from crane_ehs.core.budget import SensorNodeBudget, SensorNodeParams
 from crane_ehs.nodes._params import declare_params
 from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
@@ -64,14 +68,18 @@ class SensorNode(Node):
         self._pub_batt = self.create_publisher(BatteryState, 'sensor_node/battery', 10)
         self._pub_meas = self.create_publisher(Imu, 'sensor_node/hook_acceleration', qos)
         self._diag = DiagnosticsTimer(self, self.config.diagnostics_period_s, self._status)
-        self.create_subscription(Float64, self.config.energy_topic, self.on_energy, qos)
+        self.create_subscription(Float64, self.config.energy_topic, self.on_energy, qos,
+                                 raw=True)
         self.create_subscription(JointState, self.config.joint_states_topic, self.on_joint_state,
-                                 qos)
+                                 qos, raw=True)
         self.energy_seen_j = 0.0      # last cumulative value received
         self.pending_j = 0.0          # received but not yet applied
+        #: Energy samples rejected (not finite, negative, unreadable).
         self.rejected = 0
+        #: Joint-state messages that could not be read at all (ignored).
+        self.unreadable = 0
+        self._read = conversions.JointSampleReader(self.config.hook_joint)
         self.samples_seen = 0
-        self._hook_joint = self.config.hook_joint
         self.energy_samples_seen = 0
         self.t_s: float | None = None
         self._hook_v: float | None = None
@@ -81,11 +89,14 @@ class SensorNode(Node):
         self.battery_published = 0
         self.measurements_published = 0
 
-    def on_energy(self, msg: Float64) -> None:
-        """Accumulate the harvested-energy increment (a decrease means the source restarted)."""
+    def on_energy(self, msg: Float64 | bytes) -> None:
+        """
+        Accumulate the harvested-energy increment (a decrease means the source restarted);
+        ``msg`` is a Float64 or its serialized bytes.
+        """
         self.energy_samples_seen += 1
-        e = msg.data
-        if not math.isfinite(e) or e < 0.0:
+        e = msg.data if isinstance(msg, Float64) else float64_value(msg)
+        if e is None or not math.isfinite(e) or e < 0.0:
             self.rejected += 1
             self.get_logger().warning(f'rejected energy sample {e!r}',
                                       throttle_duration_sec=5.0)
@@ -93,10 +104,19 @@ class SensorNode(Node):
         self.pending_j += e - self.energy_seen_j if e >= self.energy_seen_j else e
         self.energy_seen_j = e
 
-    def on_joint_state(self, msg: JointState) -> None:
-        """Advance the budget to this stamp; publish measurements it completed."""
+    def on_joint_state(self, msg: JointState | bytes) -> None:
+        """
+        Advance the budget to this stamp (``msg``: a JointState or its serialized bytes);
+        publish measurements it completed.
+        """
         self.samples_seen += 1
-        t_s, _, vel = conversions.joint_sample(msg, self._hook_joint)
+        sample = self._read(msg)
+        if sample is None:
+            self.unreadable += 1
+            self.get_logger().warning('ignored a joint_states message that is not a JointState',
+                                      throttle_duration_sec=5.0)
+            return
+        t_s, _, vel = sample
         if not math.isfinite(t_s):
             return
         if self.t_s is None:
@@ -140,6 +160,7 @@ class SensorNode(Node):
                 'measurements_done': b.measurements_done,
                 'measurements_missed': b.measurements_missed,
                 'rejected_energy_samples': self.rejected,
+                'unreadable_joint_states': self.unreadable,
                 **led,
             },
         }
