@@ -25,7 +25,7 @@ class HoistNodeConfig(Params):
     publish_rate_hz: float = param(
         1000.0, 'Hz', 'joint_states rate in sim time', low=1.0, high=20000.0)
     block_size: int = param(
-        20, '', 'samples integrated per call of the model (latency vs call overhead)',
+        100, '', 'samples integrated per call of the model (latency vs call overhead)',
         low=1, high=10000)
     real_time_factor: float = param(
         1.0, '', 'sim seconds per wall second when paced by the timer; 0 = run as fast as '
