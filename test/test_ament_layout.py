@@ -1,10 +1,12 @@
 """
 The ROS 2 workspace path: ``colcon build`` installs an ament_python package that
 ``ament_index_python`` finds, with executables in ``lib/crane_ehs`` (where ``ros2 run`` looks)
-and the parameter files in ``share/crane_ehs/config``. One executable is started the way
-``ros2 run`` would start it and must come up, publish, and shut down cleanly on SIGINT.
+and the parameter files in ``share/crane_ehs/config``. The executables are started the way
+``ros2 run`` would start them and must come up, publish, and shut down cleanly on SIGINT: the
+hoist alone, and the three-node chain as separate processes.
 """
 
+import math
 import os
 from pathlib import Path
 import shutil
@@ -121,6 +123,98 @@ def test_installed_executable_runs_like_ros2_run(colcon_install, tmp_path):
         node.destroy_node()
         ctx.try_shutdown()
     assert rc == 0, proc.stderr.read()
+
+
+def _stop(proc) -> tuple[int | None, str]:
+    """SIGINT (Ctrl-C), then the exit code and stderr."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        rc = proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        rc = None
+    return rc, proc.stderr.read()
+
+
+def test_installed_chain_runs_as_three_processes(colcon_install):
+    """
+    hoist_node, ehs_node and sensor_node as three processes with the installed crane.yaml:
+    harvested energy and battery states arrive, the harvester accepts every sample it is
+    sent across processes (nothing rejected or unreadable), Ctrl-C stops all three with 0.
+    """
+    from diagnostic_msgs.msg import DiagnosticArray
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from sensor_msgs.msg import BatteryState
+    from std_msgs.msg import Float64
+
+    from crane_ehs.nodes.common import coupling_qos
+    from crane_ehs.testing import isolated_domain_id
+
+    env = _ros_env(colcon_install)
+    env['ROS_DOMAIN_ID'] = str(isolated_domain_id())
+    prefix = colcon_install / 'crane_ehs'
+    params = prefix / 'share' / 'crane_ehs' / 'config' / 'crane.yaml'
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=int(env['ROS_DOMAIN_ID']))
+    energy, battery, diag = [], [], {}
+
+    def on_diag(msg):
+        for st in msg.status:
+            diag[st.name] = {kv.key: kv.value for kv in st.values}
+
+    node = Node('chain_probe', context=ctx)
+    node.create_subscription(Float64, '/crane/ehs/energy', energy.append, coupling_qos())
+    node.create_subscription(BatteryState, '/crane/sensor_node/battery', battery.append, 10)
+    node.create_subscription(DiagnosticArray, '/diagnostics', on_diag, 10)
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    procs = {}
+    try:
+        # Consumers first, so they see the hoist's first sample.
+        for name in ('sensor_node', 'ehs_node'):
+            procs[name] = subprocess.Popen(
+                [str(prefix / 'lib' / 'crane_ehs' / name), '--ros-args', '--params-file',
+                 str(params), '-r', '__ns:=/crane'],
+                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 30.0
+        while node.count_publishers('/crane/ehs/energy') < 1 and time.monotonic() < deadline:
+            ex.spin_once(timeout_sec=0.1)
+        procs['hoist_node'] = subprocess.Popen(
+            [str(prefix / 'lib' / 'crane_ehs' / 'hoist_node'), '--ros-args', '--params-file',
+             str(params), '-r', '__ns:=/crane', '-p', 'real_time_factor:=4.0'],
+            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+        def ehs_status():
+            return next((v for k, v in diag.items() if k.startswith('ehs_node')), None)
+
+        deadline = time.monotonic() + 90.0
+        while time.monotonic() < deadline and all(p.poll() is None for p in procs.values()):
+            ex.spin_once(timeout_sec=0.1)
+            st = ehs_status()
+            if len(energy) >= 3000 and len(battery) >= 2 and st and int(st['accepted']) > 0:
+                break
+        dead = {n: _stop(p) for n, p in procs.items() if p.poll() is not None}
+        assert not dead, dead
+        assert len(energy) >= 3000 and len(battery) >= 2, (len(energy), len(battery))
+        e = [m.data for m in energy]
+        assert all(math.isfinite(v) for v in e) and all(b >= a for a, b in zip(e, e[1:]))
+        assert e[-1] > 0.0  # the sheave turns within the first seconds of the cycle
+        st = ehs_status()
+        rejected = {k: int(v) for k, v in st.items() if k.startswith('rejected_')}
+        assert rejected and not any(rejected.values()), st
+        assert 0.0 <= battery[-1].percentage <= 1.0 and battery[-1].voltage > 0.0
+    finally:
+        results = {n: _stop(p) for n, p in procs.items()}
+        ex.shutdown()
+        node.destroy_node()
+        ctx.try_shutdown()
+    for name, (rc, err) in results.items():
+        assert rc == 0, (name, err[-2000:])
+        assert 'Traceback' not in err, (name, err[-2000:])
 
 
 def test_bad_parameter_stops_startup_with_a_clear_message(colcon_install):
