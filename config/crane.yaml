@@ -12,7 +12,7 @@
     publish_rate_hz: 1000.0
     # samples integrated per call of the model (latency vs call overhead); allowed [1, 10000]
     block_size: 100
-    # sim seconds per wall second when paced by the timer; 0 = run as fast as the driver steps it (crane-ehs simulate); allowed [0, 1000]
+    # sim seconds per wall second when paced by the timer; 0 = as fast as the graph keeps up, stepped by the in-process driver (crane-ehs simulate; a standalone node refuses 0); allowed [0, 1000]
     real_time_factor: 1.0
     # stop publishing after this much sim time; 0 = until the scenario ends [s]; allowed [0, inf)
     duration_s: 0.0

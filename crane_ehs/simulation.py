@@ -455,7 +455,7 @@ class GraphRun:
         nodes = []
         bag_dir = self.out_dir / 'bag'
         try:
-            hoist = HoistNode(**common, parameter_overrides=[
+            hoist = HoistNode(**common, driven=True, parameter_overrides=[
                 Parameter('real_time_factor', value=0.0),
                 Parameter('clock_every_n', value=self.clock_every_n),
                 Parameter('scenario_file', value=str(cfg.scenario_path)),

@@ -225,6 +225,12 @@ def test_bad_parameter_stops_startup_with_a_clear_message(colcon_install):
     assert out.returncode == 2
     assert 'max_gap_s = -1.0 is out of range; allowed: (0, inf) s' in out.stderr
     assert 'Traceback' not in out.stderr
+    hoist = colcon_install / 'crane_ehs' / 'lib' / 'crane_ehs' / 'hoist_node'
+    out = subprocess.run([str(hoist), '--ros-args', '-p', 'real_time_factor:=0.0'], env=env,
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2
+    assert 'real_time_factor = 0.0 means' in out.stderr and '(0, 1000]' in out.stderr
+    assert 'Traceback' not in out.stderr
 
 
 def test_colcon_is_available_for_the_suite():

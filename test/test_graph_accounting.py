@@ -65,7 +65,7 @@ class _Stub:
 
 
 def test_hoist_block_conversion_equals_per_sample_conversion(ros_context):
-    node = make_node(hn.HoistNode, context=ros_context, params_file=config_path(),
+    node = make_node(hn.HoistNode, context=ros_context, params_file=config_path(), driven=True,
                      params={'real_time_factor': 0.0, 'duration_s': 0.2, 'block_size': 7})
     try:
         node._pub_js, node._pub_clock = _Stub(), _Stub()

@@ -34,7 +34,8 @@ def test_timer_keeps_sim_time_at_real_time_factor(ros_context, monkeypatch):
 
 
 def test_published_stream_is_every_dof_at_sim_time(graph):
-    node = graph.add(hn.HoistNode, params={'real_time_factor': 0.0, 'duration_s': 0.05})
+    node = graph.add(hn.HoistNode, driven=True,
+                     params={'real_time_factor': 0.0, 'duration_s': 0.05})
     js = graph.probe('/crane/joint_states', JointState)
     assert graph.spin_until(lambda: node._pub_js.get_subscription_count() >= 1)
     while not node.done:
@@ -63,6 +64,10 @@ def test_bad_values_stop_start_up_naming_the_parameter(ros_context):
     with pytest.raises(ConfigError, match=r'^publish_rate_hz = 2000 has the wrong type: '
                        r'expected float'):
         make_node(hn.HoistNode, context=ros_context, params={'publish_rate_hz': 2000})
+    # 0 without a driver in the process: a free-running node would overflow slow consumers.
+    with pytest.raises(ConfigError, match=r'^real_time_factor = 0\.0 means .*allowed here: '
+                       r'\(0, 1000\]$'):
+        make_node(hn.HoistNode, context=ros_context, params={'real_time_factor': 0.0})
     with pytest.raises(ConfigError, match=r"scenario_file = '/nonexistent.yaml'"):
         make_node(hn.HoistNode, context=ros_context,
                   params={'scenario_file': '/nonexistent.yaml'})

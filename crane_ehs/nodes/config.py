@@ -28,8 +28,9 @@ class HoistNodeConfig(Params):
         100, '', 'samples integrated per call of the model (latency vs call overhead)',
         low=1, high=10000)
     real_time_factor: float = param(
-        1.0, '', 'sim seconds per wall second when paced by the timer; 0 = run as fast as '
-        'the driver steps it (crane-ehs simulate)', low=0.0, high=1000.0)
+        1.0, '', 'sim seconds per wall second when paced by the timer; 0 = as fast as the '
+        'graph keeps up, stepped by the in-process driver (crane-ehs simulate; a standalone '
+        'node refuses 0)', low=0.0, high=1000.0)
     duration_s: float = param(
         0.0, 's', 'stop publishing after this much sim time; 0 = until the scenario ends',
         low=0.0)

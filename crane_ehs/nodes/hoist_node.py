@@ -13,8 +13,11 @@ Publishes
     Sim time, scenario phase, real-time factor achieved, energy-ledger residual.
 
 Pacing: with ``real_time_factor`` > 0 a wall timer keeps sim time at ``real_time_factor`` ×
-wall time; with 0 the node publishes only when :meth:`HoistNode.step` is called (the in-process
-``crane-ehs simulate`` driver does that as fast as the consumers keep up).
+wall time; with 0 the node publishes only when :meth:`HoistNode.step` is called: the in-process
+``crane-ehs simulate`` driver does that as fast as the consumers keep up, one sample at a time
+after every subscriber has taken the previous one. A node started on its own refuses 0: DDS
+acknowledgements say a sample reached a subscriber's queue, not that it was taken, so free
+running would overflow a slower consumer's queue and lose samples.
 
 Each block of samples is serialized at once (:mod:`crane_ehs.cdr`) and published as bytes;
 subscribers receive ordinary messages.
@@ -65,9 +68,19 @@ def load_scenario(path: str) -> Scenario:
 class HoistNode(Node):
     """Thin shell over :class:`crane_ehs.core.hoist.HoistSimulator`."""
 
-    def __init__(self, node_name: str = 'hoist_node', **kwargs):
+    def __init__(self, node_name: str = 'hoist_node', *, driven: bool = False, **kwargs):
+        """
+        ``driven``: a driver in this process calls :meth:`publish_next` / :meth:`step` (as
+        ``crane-ehs simulate`` does); required for ``real_time_factor`` 0.
+        """
         super().__init__(node_name, **kwargs)
         self.config: HoistNodeConfig = declare_params(self, '', HoistNodeConfig)
+        if self.config.real_time_factor == 0 and not driven:
+            raise ConfigError(
+                'real_time_factor = 0.0 means "as fast as the graph keeps up", which needs a '
+                'driver that sees every consumer take each sample: crane-ehs simulate runs '
+                'the nodes in one process for that. A hoist_node on its own cannot see its '
+                "subscribers' progress and would lose samples; allowed here: (0, 1000]")
         self.model_params: HoistParams = declare_params(self, 'model', HoistParams)
         self.scenario = load_scenario(self.config.scenario_file)
         self.sim = HoistSimulator(self.model_params, self.scenario)
