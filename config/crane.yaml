@@ -12,8 +12,12 @@
     publish_rate_hz: 1000.0
     # samples integrated per call of the model (latency vs call overhead); allowed [1, 10000]
     block_size: 100
-    # sim seconds per wall second when paced by the timer; 0 = as fast as the graph keeps up, stepped by the in-process driver (crane-ehs simulate; a standalone node refuses 0); allowed [0, 1000]
+    # sim seconds per wall second; 0 = as fast as the graph keeps up (on its own: paced by pace_topic); allowed [0, 1000]
     real_time_factor: 1.0
+    # with real_time_factor 0 on its own: std_msgs/Float64 topic with one message per sample the slowest consumer took (ehs_node output) [topic]; allowed any
+    pace_topic: 'ehs/energy'
+    # with real_time_factor 0 on its own: most samples published ahead of pace_topic; keep below the consumers' queue depth (1000); allowed [1, 1000]
+    pace_window: 200
     # stop publishing after this much sim time; 0 = until the scenario ends [s]; allowed [0, inf)
     duration_s: 0.0
     # publish /clock every n joint_states samples; allowed [1, 10000]

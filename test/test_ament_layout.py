@@ -139,9 +139,10 @@ def _stop(proc) -> tuple[int | None, str]:
 
 def test_installed_chain_runs_as_three_processes(colcon_install):
     """
-    hoist_node, ehs_node and sensor_node as three processes with the installed crane.yaml:
-    harvested energy and battery states arrive, the harvester accepts every sample it is
-    sent across processes (nothing rejected or unreadable), Ctrl-C stops all three with 0.
+    hoist_node, ehs_node and sensor_node as three processes with the installed crane.yaml,
+    the hoist free-running (real_time_factor 0: paced by ehs/energy): every one of the 5000
+    samples is answered exactly once, nothing rejected, battery states arrive, and Ctrl-C
+    stops all three with 0.
     """
     from diagnostic_msgs.msg import DiagnosticArray
     import rclpy
@@ -173,6 +174,7 @@ def test_installed_chain_runs_as_three_processes(colcon_install):
     ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     procs = {}
+    n = 5000
     try:
         # Consumers first, so they see the hoist's first sample.
         for name in ('sensor_node', 'ehs_node'):
@@ -185,7 +187,8 @@ def test_installed_chain_runs_as_three_processes(colcon_install):
             ex.spin_once(timeout_sec=0.1)
         procs['hoist_node'] = subprocess.Popen(
             [str(prefix / 'lib' / 'crane_ehs' / 'hoist_node'), '--ros-args', '--params-file',
-             str(params), '-r', '__ns:=/crane', '-p', 'real_time_factor:=4.0'],
+             str(params), '-r', '__ns:=/crane', '-p', 'real_time_factor:=0.0',
+             '-p', f'duration_s:={n / 1000}'],
             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
         def ehs_status():
@@ -195,11 +198,14 @@ def test_installed_chain_runs_as_three_processes(colcon_install):
         while time.monotonic() < deadline and all(p.poll() is None for p in procs.values()):
             ex.spin_once(timeout_sec=0.1)
             st = ehs_status()
-            if len(energy) >= 3000 and len(battery) >= 2 and st and int(st['accepted']) > 0:
+            if len(energy) >= n and len(battery) >= 2 and st and int(st['accepted']) > 0:
                 break
-        dead = {n: _stop(p) for n, p in procs.items() if p.poll() is not None}
+        dead = {k: _stop(p) for k, p in procs.items() if p.poll() is not None}
         assert not dead, dead
-        assert len(energy) >= 3000 and len(battery) >= 2, (len(energy), len(battery))
+        end = time.monotonic() + 0.5  # bounded: nothing more may arrive
+        while time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+        assert len(energy) == n and len(battery) >= 2, (len(energy), len(battery))
         e = [m.data for m in energy]
         assert all(math.isfinite(v) for v in e) and all(b >= a for a, b in zip(e, e[1:]))
         assert e[-1] > 0.0  # the sheave turns within the first seconds of the cycle
@@ -224,12 +230,6 @@ def test_bad_parameter_stops_startup_with_a_clear_message(colcon_install):
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 2
     assert 'max_gap_s = -1.0 is out of range; allowed: (0, inf) s' in out.stderr
-    assert 'Traceback' not in out.stderr
-    hoist = colcon_install / 'crane_ehs' / 'lib' / 'crane_ehs' / 'hoist_node'
-    out = subprocess.run([str(hoist), '--ros-args', '-p', 'real_time_factor:=0.0'], env=env,
-                         capture_output=True, text=True, timeout=60)
-    assert out.returncode == 2
-    assert 'real_time_factor = 0.0 means' in out.stderr and '(0, 1000]' in out.stderr
     assert 'Traceback' not in out.stderr
 
 

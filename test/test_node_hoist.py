@@ -11,6 +11,8 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from crane_ehs.core.hoist import JOINT_NAMES  # noqa: E402
 from crane_ehs.nodes import hoist_node as hn  # noqa: E402
 from crane_ehs.nodes._params import ConfigError  # noqa: E402
+from crane_ehs.nodes.ehs_node import EhsNode  # noqa: E402
+from crane_ehs.nodes.sensor_node import SensorNode  # noqa: E402
 from crane_ehs.testing import config_path, make_node  # noqa: E402
 
 
@@ -64,10 +66,28 @@ def test_bad_values_stop_start_up_naming_the_parameter(ros_context):
     with pytest.raises(ConfigError, match=r'^publish_rate_hz = 2000 has the wrong type: '
                        r'expected float'):
         make_node(hn.HoistNode, context=ros_context, params={'publish_rate_hz': 2000})
-    # 0 without a driver in the process: a free-running node would overflow slow consumers.
-    with pytest.raises(ConfigError, match=r'^real_time_factor = 0\.0 means .*allowed here: '
-                       r'\(0, 1000\]$'):
-        make_node(hn.HoistNode, context=ros_context, params={'real_time_factor': 0.0})
     with pytest.raises(ConfigError, match=r"scenario_file = '/nonexistent.yaml'"):
         make_node(hn.HoistNode, context=ros_context,
                   params={'scenario_file': '/nonexistent.yaml'})
+
+
+def test_free_running_hoist_waits_for_its_consumer_and_loses_nothing(graph):
+    # real_time_factor 0 without a driver: paced by ehs_node's ehs/energy, at most
+    # pace_window samples ahead, on one executor with the consumers (the tightest case).
+    hoist = graph.add(hn.HoistNode, params={'real_time_factor': 0.0, 'duration_s': 3.0,
+                                            'pace_window': 50})
+    graph.spin_until(lambda: False, timeout_s=0.3)  # bounded: no consumer yet
+    assert hoist.published == 0
+    ehs = graph.add(EhsNode)
+    sensor = graph.add(SensorNode)
+    ahead = []
+
+    def settled():
+        ahead.append(hoist.published - ehs.gate.seen)
+        return hoist.done and ehs.gate.seen == sensor.samples_seen == hoist.published == \
+            hoist.paced_by
+
+    assert graph.spin_until(settled, timeout_s=60.0)
+    assert hoist.published == 3000 and ehs.gate.accepted == 3000
+    assert ehs.gate.rejected == 0 and ehs.gate.counts['resynced_after_gap'] == 0
+    assert max(ahead) <= 50

@@ -28,9 +28,14 @@ class HoistNodeConfig(Params):
         100, '', 'samples integrated per call of the model (latency vs call overhead)',
         low=1, high=10000)
     real_time_factor: float = param(
-        1.0, '', 'sim seconds per wall second when paced by the timer; 0 = as fast as the '
-        'graph keeps up, stepped by the in-process driver (crane-ehs simulate; a standalone '
-        'node refuses 0)', low=0.0, high=1000.0)
+        1.0, '', 'sim seconds per wall second; 0 = as fast as the graph keeps up (on its own: '
+        'paced by pace_topic)', low=0.0, high=1000.0)
+    pace_topic: str = param(
+        'ehs/energy', 'topic', 'with real_time_factor 0 on its own: std_msgs/Float64 topic '
+        'with one message per sample the slowest consumer took (ehs_node output)')
+    pace_window: int = param(
+        200, '', 'with real_time_factor 0 on its own: most samples published ahead of '
+        "pace_topic; keep below the consumers' queue depth (1000)", low=1, high=1000)
     duration_s: float = param(
         0.0, 's', 'stop publishing after this much sim time; 0 = until the scenario ends',
         low=0.0)

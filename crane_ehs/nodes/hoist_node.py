@@ -13,11 +13,12 @@ Publishes
     Sim time, scenario phase, real-time factor achieved, energy-ledger residual.
 
 Pacing: with ``real_time_factor`` > 0 a wall timer keeps sim time at ``real_time_factor`` ×
-wall time; with 0 the node publishes only when :meth:`HoistNode.step` is called: the in-process
-``crane-ehs simulate`` driver does that as fast as the consumers keep up, one sample at a time
-after every subscriber has taken the previous one. A node started on its own refuses 0: DDS
-acknowledgements say a sample reached a subscriber's queue, not that it was taken, so free
-running would overflow a slower consumer's queue and lose samples.
+wall time. With 0 it runs as fast as the graph keeps up: built by the in-process ``crane-ehs
+simulate`` driver (``driven=True``) it publishes one sample per :meth:`HoistNode.publish_next`,
+called after every subscriber has taken the previous one; started on its own (``ros2 run``) it
+stays at most ``pace_window`` samples ahead of the messages on ``pace_topic`` (default
+``ehs/energy``, which ehs_node publishes once per sample it takes), and waits until that topic
+has a publisher and ``joint_states`` a subscriber.
 
 Each block of samples is serialized at once (:mod:`crane_ehs.cdr`) and published as bytes;
 subscribers receive ordinary messages.
@@ -32,6 +33,7 @@ import numpy as np
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
 
 from crane_ehs.cdr import JointStateEncoder, encode_clock
 from crane_ehs.core.cycle import Scenario
@@ -71,16 +73,11 @@ class HoistNode(Node):
     def __init__(self, node_name: str = 'hoist_node', *, driven: bool = False, **kwargs):
         """
         ``driven``: a driver in this process calls :meth:`publish_next` / :meth:`step` (as
-        ``crane-ehs simulate`` does); required for ``real_time_factor`` 0.
+        ``crane-ehs simulate`` does), so ``real_time_factor`` 0 does not pace itself on
+        ``pace_topic``.
         """
         super().__init__(node_name, **kwargs)
         self.config: HoistNodeConfig = declare_params(self, '', HoistNodeConfig)
-        if self.config.real_time_factor == 0 and not driven:
-            raise ConfigError(
-                'real_time_factor = 0.0 means "as fast as the graph keeps up", which needs a '
-                'driver that sees every consumer take each sample: crane-ehs simulate runs '
-                'the nodes in one process for that. A hoist_node on its own cannot see its '
-                "subscribers' progress and would lose samples; allowed here: (0, 1000]")
         self.model_params: HoistParams = declare_params(self, 'model', HoistParams)
         self.scenario = load_scenario(self.config.scenario_file)
         self.sim = HoistSimulator(self.model_params, self.scenario)
@@ -101,8 +98,14 @@ class HoistNode(Node):
         self._k = 0
         self._t_pub = 0.0
         self._scenario_over = False
+        #: Messages received on ``pace_topic`` (free-running mode only).
+        self.paced_by = 0
+        self._pace_topic = ''
+        self._waiting_logged = False
         if self.config.real_time_factor > 0:
             self.create_timer(min(0.01, self.config.block_size * self.dt_s), self._on_timer)
+        elif not driven:
+            self._start_free_run()
 
     @property
     def t_s(self) -> float:
@@ -172,6 +175,41 @@ class HoistNode(Node):
         self._t_pub = t = self._t[i]
         self._diag.tick(t)
         return True
+
+    def _start_free_run(self) -> None:
+        """
+        ``real_time_factor`` 0 on its own: as fast as the graph keeps up. DDS acknowledges a
+        sample once it is in a subscriber's queue, not once it is taken, so the consumer's
+        own output closes the loop: at most ``pace_window`` samples are published ahead of
+        the messages seen on ``pace_topic`` (ehs_node answers every sample on ``ehs/energy``).
+        With the window below the subscribers' queue depth no queue can overflow.
+        """
+        topic = self.config.pace_topic
+        self._pace_topic = self.resolve_topic_name(topic)
+        self.create_subscription(Float64, topic, self._on_pace, coupling_qos(), raw=True)
+        self.create_timer(0.01, self._free_run)  # start, and resume when a consumer appears
+        self.get_logger().info(
+            f'real_time_factor 0: publishing as fast as {self._pace_topic} answers, at most '
+            f'{self.config.pace_window} samples ahead')
+
+    def _on_pace(self, _msg: bytes) -> None:
+        self.paced_by += 1
+        self._free_run()
+
+    def _free_run(self) -> None:
+        if self.done:
+            return
+        if self.paced_by == 0 and self.published == 0 and not (
+                self._pub_js.get_subscription_count() > 0
+                and self.count_publishers(self._pace_topic) > 0):
+            if not self._waiting_logged:
+                self._waiting_logged = True
+                self.get_logger().info(
+                    f'waiting for a joint_states subscriber and a {self._pace_topic} publisher')
+            return  # nobody to pace the stream yet: the first samples would be lost
+        ahead = self.config.pace_window - (self.published - self.paced_by)
+        if ahead > 0:
+            self.step(ahead)
 
     def _on_timer(self) -> None:
         now = time.monotonic()
