@@ -14,10 +14,12 @@
     block_size: 100
     # sim seconds per wall second; 0 = as fast as the graph keeps up (on its own: paced by pace_topic); allowed [0, 1000]
     real_time_factor: 1.0
-    # with real_time_factor 0 on its own: std_msgs/Float64 topic with one message per sample the slowest consumer took (ehs_node output) [topic]; allowed any
+    # with real_time_factor 0 on its own: std_msgs/Float64 topic with one message per accepted sample from one consumer (ehs_node output); other subscribers must keep up with that one [topic]; allowed any
     pace_topic: 'ehs/energy'
-    # with real_time_factor 0 on its own: most samples published ahead of pace_topic; keep below the consumers' queue depth (1000); allowed [1, 1000]
+    # with real_time_factor 0 on its own: most samples published ahead of pace_topic, below the consumers' queue depth (1000); allowed [1, 999]
     pace_window: 200
+    # with real_time_factor 0 on its own: joint_states subscribers to wait for before the first sample (2 for ehs_node + sensor_node); allowed [1, 1000]
+    min_subscribers: 1
     # stop publishing after this much sim time; 0 = until the scenario ends [s]; allowed [0, inf)
     duration_s: 0.0
     # publish /clock every n joint_states samples; allowed [1, 10000]

@@ -220,8 +220,9 @@ class JointSampleDecoder:
         def string(off: int) -> tuple[str, int]:
             off = align(off, 4)
             (n,) = _U32_LE.unpack_from(data, off)
-            if n == 0 or off + 4 + n > size or data[off + 3 + n] != 0:
-                raise ValueError('bad string')
+            if n == 0 or off + 4 + n > size or data[off + 3 + n] != 0 or \
+                    0 in data[off + 4:off + 3 + n]:
+                raise ValueError('bad string')  # (rclpy would cut a name at an inner NUL)
             return data[off + 4:off + 3 + n].decode(), off + 4 + n
 
         _, off = string(12)  # frame_id

@@ -148,8 +148,9 @@ class JointSampleReader:
     serialized bytes (a ``raw=True`` subscription).
 
     Bytes go through :class:`crane_ehs.cdr.JointSampleDecoder` (≈ 1 µs) and, where its fast
-    path does not apply, through full deserialisation; the answer is the same either way
-    (``test/test_cdr.py``). Returns ``None`` for bytes that are not a JointState at all.
+    path does not apply (including names with an inner NUL, which rclpy cuts short), through
+    full deserialisation; the answer is the same either way (``test/test_cdr.py``). Returns
+    ``None`` for bytes that are not a JointState at all.
     """
 
     def __init__(self, joint: str):

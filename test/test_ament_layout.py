@@ -168,7 +168,8 @@ def test_installed_chain_runs_as_three_processes(colcon_install):
             diag[st.name] = {kv.key: kv.value for kv in st.values}
 
     node = Node('chain_probe', context=ctx)
-    node.create_subscription(Float64, '/crane/ehs/energy', energy.append, coupling_qos())
+    energy_sub = node.create_subscription(Float64, '/crane/ehs/energy', energy.append,
+                                          coupling_qos())
     node.create_subscription(BatteryState, '/crane/sensor_node/battery', battery.append, 10)
     node.create_subscription(DiagnosticArray, '/diagnostics', on_diag, 10)
     ex = SingleThreadedExecutor(context=ctx)
@@ -183,12 +184,13 @@ def test_installed_chain_runs_as_three_processes(colcon_install):
                  str(params), '-r', '__ns:=/crane'],
                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         deadline = time.monotonic() + 30.0
-        while node.count_publishers('/crane/ehs/energy') < 1 and time.monotonic() < deadline:
+        # Matched, not only discovered: the probe must see the first answer.
+        while energy_sub.get_publisher_count() < 1 and time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.1)
         procs['hoist_node'] = subprocess.Popen(
             [str(prefix / 'lib' / 'crane_ehs' / 'hoist_node'), '--ros-args', '--params-file',
              str(params), '-r', '__ns:=/crane', '-p', 'real_time_factor:=0.0',
-             '-p', f'duration_s:={n / 1000}'],
+             '-p', 'min_subscribers:=2', '-p', f'duration_s:={n / 1000}'],
             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
         def ehs_status():

@@ -126,3 +126,39 @@ def test_float64_bytes_roundtrip():
     assert math.isnan(float64_value(float64_bytes(math.nan)))
     assert float64_value(b'\x00\x01\x00\x00') is None
     assert float64_value(b'\x00\x00\x00\x00' + struct.pack('>d', 2.5)) == 2.5
+
+
+def _cdr_joint_state(names, pos, vel):
+    """JointState CDR built by hand, so names may hold bytes rclpy would never send."""
+    out = bytearray(b'\x00\x01\x00\x00') + struct.pack('<iI', 5, 7)
+
+    def align(k):
+        while (len(out) - 4) % k:
+            out.append(0)
+
+    def string(b):
+        align(4)
+        out.extend(struct.pack('<I', len(b) + 1) + b + b'\x00')
+
+    string(b'')
+    align(4)
+    out.extend(struct.pack('<I', len(names)))
+    for n in names:
+        string(n)
+    for arr in (pos, vel, []):
+        align(4)
+        out.extend(struct.pack('<I', len(arr)))
+        align(8)
+        out.extend(struct.pack(f'<{len(arr)}d', *arr))
+    return bytes(out)
+
+
+@pytest.mark.parametrize('names,joint', [
+    ([b'j\x00'], 'j'),                 # rclpy reads the name as 'j'
+    ([b'a\x00z', b'a'], 'a'),          # ... so 'a' is the first joint, not the second
+    ([b'\xff', b'b'], 'b'),            # not UTF-8
+])
+def test_reader_agrees_with_rclpy_on_names_rclpy_reads_differently(names, joint):
+    blob = _cdr_joint_state(names, [1.0, 3.0][:len(names)], [2.0, 4.0][:len(names)])
+    want = conversions.joint_sample(deserialize_message(blob, JointState), joint)
+    assert conversions.JointSampleReader(joint)(blob) == want

@@ -7,6 +7,7 @@ import pytest
 pytest.importorskip('rclpy')
 
 from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import Float64  # noqa: E402
 
 from crane_ehs.core.hoist import JOINT_NAMES  # noqa: E402
 from crane_ehs.nodes import hoist_node as hn  # noqa: E402
@@ -75,10 +76,12 @@ def test_free_running_hoist_waits_for_its_consumer_and_loses_nothing(graph):
     # real_time_factor 0 without a driver: paced by ehs_node's ehs/energy, at most
     # pace_window samples ahead, on one executor with the consumers (the tightest case).
     hoist = graph.add(hn.HoistNode, params={'real_time_factor': 0.0, 'duration_s': 3.0,
-                                            'pace_window': 50})
+                                            'pace_window': 50, 'min_subscribers': 2})
     graph.spin_until(lambda: False, timeout_s=0.3)  # bounded: no consumer yet
     assert hoist.published == 0
     ehs = graph.add(EhsNode)
+    graph.spin_until(lambda: False, timeout_s=0.3)  # one of the two subscribers
+    assert hoist.published == 0
     sensor = graph.add(SensorNode)
     ahead = []
 
@@ -91,3 +94,27 @@ def test_free_running_hoist_waits_for_its_consumer_and_loses_nothing(graph):
     assert hoist.published == 3000 and ehs.gate.accepted == 3000
     assert ehs.gate.rejected == 0 and ehs.gate.counts['resynced_after_gap'] == 0
     assert max(ahead) <= 50
+
+
+def test_free_running_hoist_writes_off_unanswered_samples_and_says_so(graph):
+    # One answer opens the window; then the consumer rejects every sample (wrong joint name)
+    # and never answers: the window closes, and after PACE_TIMEOUT_S the outstanding samples
+    # are written off, counted and reported.
+    hoist = graph.add(hn.HoistNode, params={'real_time_factor': 0.0, 'duration_s': 0.5,
+                                            'pace_window': 200})
+    ehs = graph.add(EhsNode, params={'joint_name': 'no_such_joint'})
+    answer = graph.publisher('/crane/ehs/energy', Float64)
+    assert graph.spin_until(lambda: hoist.published == 1, timeout_s=10.0)
+    graph.spin_until(lambda: False, timeout_s=0.2)  # bounded: one at a time before an answer
+    assert hoist.published == 1
+    assert graph.spin_until(lambda: hoist._pace_sub.get_publisher_count() >= 2)  # ehs, ours
+    answer.publish(Float64(data=0.0))
+    assert graph.spin_until(lambda: hoist.published == 201, timeout_s=10.0)
+    graph.spin_until(lambda: False, timeout_s=0.5 * hn.PACE_TIMEOUT_S)  # bounded
+    assert hoist.published == 201 and hoist.pace_timeouts == 0  # waiting for answers
+    assert graph.spin_until(lambda: hoist.done, timeout_s=10.0 * hn.PACE_TIMEOUT_S)
+    assert hoist.published == 500 and hoist.pace_timeouts == 2
+    assert graph.spin_until(lambda: ehs.gate.seen == 500)
+    assert ehs.gate.counts['rejected_missing_joint'] == 500
+    st = hoist._status()
+    assert st['level'] == 1 and st['values']['pace_timeouts'] == 2

@@ -32,10 +32,14 @@ class HoistNodeConfig(Params):
         'paced by pace_topic)', low=0.0, high=1000.0)
     pace_topic: str = param(
         'ehs/energy', 'topic', 'with real_time_factor 0 on its own: std_msgs/Float64 topic '
-        'with one message per sample the slowest consumer took (ehs_node output)')
+        'with one message per accepted sample from one consumer (ehs_node output); other '
+        'subscribers must keep up with that one')
     pace_window: int = param(
         200, '', 'with real_time_factor 0 on its own: most samples published ahead of '
-        "pace_topic; keep below the consumers' queue depth (1000)", low=1, high=1000)
+        "pace_topic, below the consumers' queue depth (1000)", low=1, high=999)
+    min_subscribers: int = param(
+        1, '', 'with real_time_factor 0 on its own: joint_states subscribers to wait for '
+        'before the first sample (2 for ehs_node + sensor_node)', low=1, high=1000)
     duration_s: float = param(
         0.0, 's', 'stop publishing after this much sim time; 0 = until the scenario ends',
         low=0.0)

@@ -42,7 +42,11 @@ from crane_ehs.nodes._params import ConfigError, declare_params
 from crane_ehs.nodes.common import DiagnosticsTimer, coupling_qos, run_node
 from crane_ehs.nodes.config import HoistNodeConfig
 
-__all__ = ['HoistNode', 'TOPICS', 'main']
+__all__ = ['PACE_TIMEOUT_S', 'HoistNode', 'TOPICS', 'main']
+
+#: Free-running mode: wall time [s] without an answer on ``pace_topic``, with the window full,
+#: after which the outstanding samples are written off.
+PACE_TIMEOUT_S = 1.0
 
 #: (direction, topic, type, content) — the node's interface, also rendered into the README.
 TOPICS = [
@@ -53,7 +57,10 @@ TOPICS = [
      '`bottom_block_sheave` drives the harvester. RELIABLE, depth 1000'),
     ('pub', '/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray',
      'sim time, scenario phase, samples published, model real-time factor, energy-ledger '
-     'residual'),
+     'residual, pace timeouts'),
+    ('sub', 'ehs/energy (parameter pace_topic)', 'std_msgs/msg/Float64',
+     'only with real_time_factor 0 on its own: one message per sample the consumer accepted '
+     'paces the stream (at most pace_window ahead)'),
 ]
 
 
@@ -98,8 +105,12 @@ class HoistNode(Node):
         self._k = 0
         self._t_pub = 0.0
         self._scenario_over = False
-        #: Messages received on ``pace_topic`` (free-running mode only).
+        #: Free-running mode only: samples answered on ``pace_topic`` (or written off), and
+        #: how often outstanding samples were written off after ``PACE_TIMEOUT_S``.
         self.paced_by = 0
+        self.pace_timeouts = 0
+        #: Free-running mode only: messages received on ``pace_topic``.
+        self.pace_answers = 0
         self._pace_topic = ''
         self._waiting_logged = False
         if self.config.real_time_factor > 0:
@@ -181,33 +192,58 @@ class HoistNode(Node):
         ``real_time_factor`` 0 on its own: as fast as the graph keeps up. DDS acknowledges a
         sample once it is in a subscriber's queue, not once it is taken, so the consumer's
         own output closes the loop: at most ``pace_window`` samples are published ahead of
-        the messages seen on ``pace_topic`` (ehs_node answers every sample on ``ehs/energy``).
-        With the window below the subscribers' queue depth no queue can overflow.
+        the messages seen on ``pace_topic`` (ehs_node answers every sample it accepts on
+        ``ehs/energy``), which keeps that consumer's queue from overflowing; until the first
+        answer, one sample at a time. Samples that are
+        never answered (rejected, or a consumer that restarted) would close the window for
+        good; after ``PACE_TIMEOUT_S`` without an answer they are written off, with a warning
+        and a count in the diagnostics.
         """
         topic = self.config.pace_topic
         self._pace_topic = self.resolve_topic_name(topic)
-        self.create_subscription(Float64, topic, self._on_pace, coupling_qos(), raw=True)
-        self.create_timer(0.01, self._free_run)  # start, and resume when a consumer appears
+        self._pace_sub = self.create_subscription(Float64, topic, self._on_pace, coupling_qos(),
+                                                  raw=True)
+        self._last_pace = time.monotonic()
+        self.create_timer(0.01, self._free_run)  # start, resume, and watch for a stall
         self.get_logger().info(
             f'real_time_factor 0: publishing as fast as {self._pace_topic} answers, at most '
             f'{self.config.pace_window} samples ahead')
 
     def _on_pace(self, _msg: bytes) -> None:
         self.paced_by += 1
+        self.pace_answers += 1
+        self._last_pace = time.monotonic()
         self._free_run()
 
     def _free_run(self) -> None:
         if self.done:
             return
-        if self.paced_by == 0 and self.published == 0 and not (
-                self._pub_js.get_subscription_count() > 0
-                and self.count_publishers(self._pace_topic) > 0):
-            if not self._waiting_logged:
-                self._waiting_logged = True
-                self.get_logger().info(
-                    f'waiting for a joint_states subscriber and a {self._pace_topic} publisher')
-            return  # nobody to pace the stream yet: the first samples would be lost
-        ahead = self.config.pace_window - (self.published - self.paced_by)
+        now = time.monotonic()
+        if self.published == 0:
+            want = self.config.min_subscribers
+            if self._pub_js.get_subscription_count() < want or \
+                    self._pace_sub.get_publisher_count() == 0:
+                if not self._waiting_logged:
+                    self._waiting_logged = True
+                    self.get_logger().info(
+                        f'waiting for {want} joint_states subscriber(s) and a publisher on '
+                        f'{self._pace_topic}')
+                return  # nobody to pace the stream yet: the first samples would be lost
+            self._last_pace = now
+        # One sample at a time until the first answer: the subscribers are matched on our
+        # side before they have matched us, and what they miss meanwhile is gone (VOLATILE).
+        window = self.config.pace_window if self.pace_answers else 1
+        outstanding = self.published - self.paced_by
+        if outstanding >= window and now - self._last_pace > PACE_TIMEOUT_S:
+            self.pace_timeouts += 1
+            self.get_logger().warning(
+                f'no answer on {self._pace_topic} for {PACE_TIMEOUT_S:g} s with {outstanding} '
+                'sample(s) outstanding: writing them off (rejected by the consumer, sent '
+                f'before it had matched, or it restarted); {self.pace_timeouts} time(s) so '
+                'far', throttle_duration_sec=5.0)
+            self.paced_by = self.published
+            self._last_pace = now
+        ahead = window - (self.published - self.paced_by)
         if ahead > 0:
             self.step(ahead)
 
@@ -228,7 +264,7 @@ class HoistNode(Node):
         finite = bool(np.isfinite(resid))
         return {
             'name': f'{self.get_name()}: hoist model',
-            'level': 0 if finite else 2,
+            'level': 2 if not finite else (1 if self.pace_timeouts else 0),
             'message': 'running' if not self.done else 'scenario complete',
             'values': {
                 'sim_time_s': self._t_pub,
@@ -236,6 +272,7 @@ class HoistNode(Node):
                 'samples_published': self.published,
                 'model_real_time_factor': rtf,
                 'energy_residual_frac': resid / work if work > 0 else 0.0,
+                'pace_timeouts': self.pace_timeouts,
             },
         }
 
