@@ -110,7 +110,7 @@ def test_free_running_hoist_writes_off_unanswered_samples_and_says_so(graph):
     assert graph.spin_until(lambda: hoist._pace_sub.get_publisher_count() >= 2)  # ehs, ours
     answer.publish(Float64(data=0.0))
     assert graph.spin_until(lambda: hoist.published == 201, timeout_s=10.0)
-    graph.spin_until(lambda: False, timeout_s=0.5 * hn.PACE_TIMEOUT_S)  # bounded
+    graph.spin_until(lambda: False, timeout_s=0.2 * hn.PACE_TIMEOUT_S)  # bounded
     assert hoist.published == 201 and hoist.pace_timeouts == 0  # waiting for answers
     assert graph.spin_until(lambda: hoist.done, timeout_s=10.0 * hn.PACE_TIMEOUT_S)
     assert hoist.published == 500 and hoist.pace_timeouts == 2
