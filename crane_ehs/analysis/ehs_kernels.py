@@ -55,16 +55,38 @@ LYAP_BENETTIN = 2
 _FM = {'contract', 'reassoc', 'nsz', 'arcp'}
 
 
+@numba.njit(cache=True, fastmath=_FM, inline='always')
+def _rhs(c, x, v, u, q):
+    """
+    (x', v', u') of the beam and piezo circuit at base acceleration ``q`` = q_e''; ``c`` is
+    the tuple of :func:`_unpack`.
+    """
+    c2h, lin, k3, k5, sig, mu, psi, _, _ = c
+    xx = x * x
+    return v, -c2h * v - x * (lin + xx * (k3 + k5 * xx)) - sig * u - q, mu * v - psi * u
+
+
+@numba.njit(cache=True, fastmath=_FM, inline='always')
+def _tangent_rhs(c, x, v, u, q, p, r, e):
+    """:func:`_rhs`, then the tangent's (dx', dv', du') for (p, r, e) along that state."""
+    c2h, lin, k3, k5, sig, mu, psi, k3_3, k5_5 = c
+    xx = x * x
+    j = lin + xx * (k3_3 + k5_5 * xx)
+    return (v, -c2h * v - x * (lin + xx * (k3 + k5 * xx)) - sig * u - q, mu * v - psi * u,
+            r, -c2h * r - j * p - sig * e, mu * r - psi * e)
+
+
+@numba.njit(cache=True, fastmath=_FM, inline='always')
+def _unpack(k):
+    """The coefficients as scalars, read once per kernel call (and 3 k3, 5 k5 for the tangent)."""
+    return (k[K_2H], k[K_LIN], k[K_K3], k[K_K5], k[K_SIGMA], k[K_MU], k[K_PSI], 3.0 * k[K_K3],
+            5.0 * k[K_K5])
+
+
 @numba.njit(cache=True, fastmath=_FM, nogil=True)
 def _steps(k, cos1, cos2, dt, fa, fb, x, v, u, n_steps, usq, upk, xpk, acc=True):
     """Advance the states of a block by one period (N RK4 steps), accumulating u^2, |u|, |x|."""
-    c2h = k[K_2H]
-    lin = k[K_LIN]
-    k3 = k[K_K3]
-    k5 = k[K_K5]
-    sig = k[K_SIGMA]
-    mu = k[K_MU]
-    psi = k[K_PSI]
+    c = _unpack(k)
     nb = x.shape[0]
     for s in range(n_steps):
         ca0 = cos1[2 * s]
@@ -83,31 +105,19 @@ def _steps(k, cos1, cos2, dt, fa, fb, x, v, u, n_steps, usq, upk, xpk, acc=True)
             x0 = x[i]
             v0 = v[i]
             u0 = u[i]
-            xx = x0 * x0
-            k1x = v0
-            k1v = -c2h * v0 - x0 * (lin + xx * (k3 + k5 * xx)) - sig * u0 - q0
-            k1u = mu * v0 - psi * u0
+            k1x, k1v, k1u = _rhs(c, x0, v0, u0, q0)
             x1 = x0 + 0.5 * h * k1x
             v1 = v0 + 0.5 * h * k1v
             u1 = u0 + 0.5 * h * k1u
-            xx = x1 * x1
-            k2x = v1
-            k2v = -c2h * v1 - x1 * (lin + xx * (k3 + k5 * xx)) - sig * u1 - q1
-            k2u = mu * v1 - psi * u1
+            k2x, k2v, k2u = _rhs(c, x1, v1, u1, q1)
             x2 = x0 + 0.5 * h * k2x
             v2 = v0 + 0.5 * h * k2v
             u2 = u0 + 0.5 * h * k2u
-            xx = x2 * x2
-            k3x = v2
-            k3v = -c2h * v2 - x2 * (lin + xx * (k3 + k5 * xx)) - sig * u2 - q1
-            k3u = mu * v2 - psi * u2
+            k3x, k3v, k3u = _rhs(c, x2, v2, u2, q1)
             x3 = x0 + h * k3x
             v3 = v0 + h * k3v
             u3 = u0 + h * k3u
-            xx = x3 * x3
-            k4x = v3
-            k4v = -c2h * v3 - x3 * (lin + xx * (k3 + k5 * xx)) - sig * u3 - q2
-            k4u = mu * v3 - psi * u3
+            k4x, k4v, k4u = _rhs(c, x3, v3, u3, q2)
             w = h / 6.0
             xn = x0 + w * (k1x + 2.0 * k2x + 2.0 * k3x + k4x)
             vn = v0 + w * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
@@ -125,15 +135,7 @@ def _steps(k, cos1, cos2, dt, fa, fb, x, v, u, n_steps, usq, upk, xpk, acc=True)
 def _steps_tangent(k, cos1, cos2, dt, fa, fb, x, v, u, dx, dv, du, n_steps, usq, upk, xpk,
                    acc=True):
     """As :func:`_steps`, also advancing the tangent vector (dx, dv, du) with RK4."""
-    c2h = k[K_2H]
-    lin = k[K_LIN]
-    k3 = k[K_K3]
-    k5 = k[K_K5]
-    sig = k[K_SIGMA]
-    mu = k[K_MU]
-    psi = k[K_PSI]
-    k3_3 = 3.0 * k3
-    k5_5 = 5.0 * k5
+    c = _unpack(k)
     nb = x.shape[0]
     for s in range(n_steps):
         ca0 = cos1[2 * s]
@@ -155,60 +157,32 @@ def _steps_tangent(k, cos1, cos2, dt, fa, fb, x, v, u, dx, dv, du, n_steps, usq,
             p0 = dx[i]
             r0 = dv[i]
             e0 = du[i]
-            # stage 1
-            xx = x0 * x0
-            k1x = v0
-            k1v = -c2h * v0 - x0 * (lin + xx * (k3 + k5 * xx)) - sig * u0 - q0
-            k1u = mu * v0 - psi * u0
-            j = lin + xx * (k3_3 + k5_5 * xx)
-            l1p = r0
-            l1r = -c2h * r0 - j * p0 - sig * e0
-            l1e = mu * r0 - psi * e0
+            k1x, k1v, k1u, l1p, l1r, l1e = _tangent_rhs(
+                c, x0, v0, u0, q0, p0, r0, e0)
             x1 = x0 + 0.5 * h * k1x
             v1 = v0 + 0.5 * h * k1v
             u1 = u0 + 0.5 * h * k1u
             p1 = p0 + 0.5 * h * l1p
             r1 = r0 + 0.5 * h * l1r
             e1 = e0 + 0.5 * h * l1e
-            # stage 2
-            xx = x1 * x1
-            k2x = v1
-            k2v = -c2h * v1 - x1 * (lin + xx * (k3 + k5 * xx)) - sig * u1 - q1
-            k2u = mu * v1 - psi * u1
-            j = lin + xx * (k3_3 + k5_5 * xx)
-            l2p = r1
-            l2r = -c2h * r1 - j * p1 - sig * e1
-            l2e = mu * r1 - psi * e1
+            k2x, k2v, k2u, l2p, l2r, l2e = _tangent_rhs(
+                c, x1, v1, u1, q1, p1, r1, e1)
             x2 = x0 + 0.5 * h * k2x
             v2 = v0 + 0.5 * h * k2v
             u2 = u0 + 0.5 * h * k2u
             p2 = p0 + 0.5 * h * l2p
             r2 = r0 + 0.5 * h * l2r
             e2 = e0 + 0.5 * h * l2e
-            # stage 3
-            xx = x2 * x2
-            k3x = v2
-            k3v = -c2h * v2 - x2 * (lin + xx * (k3 + k5 * xx)) - sig * u2 - q1
-            k3u = mu * v2 - psi * u2
-            j = lin + xx * (k3_3 + k5_5 * xx)
-            l3p = r2
-            l3r = -c2h * r2 - j * p2 - sig * e2
-            l3e = mu * r2 - psi * e2
+            k3x, k3v, k3u, l3p, l3r, l3e = _tangent_rhs(
+                c, x2, v2, u2, q1, p2, r2, e2)
             x3 = x0 + h * k3x
             v3 = v0 + h * k3v
             u3 = u0 + h * k3u
             p3 = p0 + h * l3p
             r3 = r0 + h * l3r
             e3 = e0 + h * l3e
-            # stage 4
-            xx = x3 * x3
-            k4x = v3
-            k4v = -c2h * v3 - x3 * (lin + xx * (k3 + k5 * xx)) - sig * u3 - q2
-            k4u = mu * v3 - psi * u3
-            j = lin + xx * (k3_3 + k5_5 * xx)
-            l4p = r3
-            l4r = -c2h * r3 - j * p3 - sig * e3
-            l4e = mu * r3 - psi * e3
+            k4x, k4v, k4u, l4p, l4r, l4e = _tangent_rhs(
+                c, x3, v3, u3, q2, p3, r3, e3)
             w = h / 6.0
             xn = x0 + w * (k1x + 2.0 * k2x + 2.0 * k3x + k4x)
             vn = v0 + w * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
