@@ -42,7 +42,7 @@ from crane_ehs.cdr import JointSampleDecoder
 __all__ = [
     'battery_from_budget', 'battery_from_storage', 'battery_state', 'clock', 'diagnostic_array',
     'float64', 'hook_imu', 'joint_state',
-    'JointSampleReader', 'JointStateBuilder', 'stamp_to_s', 'time_from_s', 'time_from_ns',
+    'JointSampleReader', 'stamp_to_s', 'time_from_s', 'time_from_ns',
     'joint_sample',
 ]
 
@@ -82,45 +82,6 @@ def joint_state(t_s: float, names: Sequence[str], position: Sequence[float],
     msg.velocity = [float(v) for v in velocity]
     msg.effort = [float(v) for v in effort]
     return msg
-
-
-class JointStateBuilder:
-    """
-    Fills one reused ``sensor_msgs/JointState`` per sample for a fixed set of joints.
-
-    Building a fresh message and converting numpy rows costs ≈ 25 µs; refilling one costs
-    ≈ 3 µs. Safe for publishing because ``publish`` serialises the message before returning;
-    do not keep references to the returned message.
-    """
-
-    def __init__(self, names: Sequence[str], frame_id: str = ''):
-        self.msg = JointState()
-        self.msg.name = list(names)
-        self.msg.header.frame_id = frame_id
-        self._stamp = self.msg.header.stamp
-
-    def build(self, t_s: float, position: Any, velocity: Any, effort: Any) -> JointState:
-        """The message for sim time ``t_s`` [s] with the given rows (numpy arrays or lists)."""
-        sec, nsec = divmod(round(t_s * _NS), _NS)
-        return self.fill(
-            sec, nsec, position.tolist() if hasattr(position, 'tolist') else list(position),
-            velocity.tolist() if hasattr(velocity, 'tolist') else list(velocity),
-            effort.tolist() if hasattr(effort, 'tolist') else list(effort))
-
-    def fill(self, sec: int, nanosec: int, position: list[float], velocity: list[float],
-             effort: list[float]) -> JointState:
-        """
-        The message stamped ``sec`` s + ``nanosec`` ns with the given rows (lists of float,
-        one per joint: what :meth:`build` does after converting, for callers that convert a
-        whole block at once).
-        """
-        self._stamp.sec = sec
-        self._stamp.nanosec = nanosec
-        m = self.msg
-        m.position = position
-        m.velocity = velocity
-        m.effort = effort
-        return m
 
 
 def joint_sample(msg: JointState, joint: str) -> tuple[float, float | None, float | None]:

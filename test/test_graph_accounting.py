@@ -75,13 +75,12 @@ def test_hoist_block_conversion_equals_per_sample_conversion(ros_context):
         node.destroy_node()
     # The same model advanced independently in the same blocks, converted sample by sample.
     sim = HoistSimulator(node.model_params, node.scenario)
-    b = conversions.JointStateBuilder(JOINT_NAMES)
     want = []
     while len(want) < 200:
         s = sim.advance(min(7, 200 - len(want)), 1e-3)
         for i in range(len(s.t_s)):
-            m = b.build(float(s.t_s[i]), s.joint_position[i], s.joint_velocity[i],
-                        s.joint_effort[i])
+            m = conversions.joint_state(float(s.t_s[i]), JOINT_NAMES, s.joint_position[i],
+                                        s.joint_velocity[i], s.joint_effort[i])
             want.append((_stamp_ns(m), list(m.position)))
     assert js == want
     assert [t for t, _ in clock] == [t for t, _ in want]
