@@ -77,6 +77,18 @@ def test_ament_index_finds_executables_and_config(colcon_install):
     assert (share / 'package.xml').is_file()
 
 
+def _stop(proc) -> tuple[int | None, str]:
+    """SIGINT (Ctrl-C), then the exit code and stderr."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        rc = proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        rc = None
+    return rc, proc.stderr.read()
+
+
 def test_installed_executable_runs_like_ros2_run(colcon_install, tmp_path):
     """Start lib/crane_ehs/hoist_node with the installed params file; see it publish; SIGINT."""
     import rclpy
@@ -113,28 +125,11 @@ def test_installed_executable_runs_like_ros2_run(colcon_install, tmp_path):
         stamps = [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for m in got]
         assert all(b > a for a, b in zip(stamps, stamps[1:]))
     finally:
-        proc.send_signal(signal.SIGINT)
-        try:
-            rc = proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            rc = None
+        rc, err = _stop(proc)
         ex.shutdown()
         node.destroy_node()
         ctx.try_shutdown()
-    assert rc == 0, proc.stderr.read()
-
-
-def _stop(proc) -> tuple[int | None, str]:
-    """SIGINT (Ctrl-C), then the exit code and stderr."""
-    if proc.poll() is None:
-        proc.send_signal(signal.SIGINT)
-    try:
-        rc = proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        rc = None
-    return rc, proc.stderr.read()
+    assert rc == 0, err
 
 
 def test_installed_chain_runs_as_three_processes(colcon_install):
