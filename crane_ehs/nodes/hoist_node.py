@@ -16,9 +16,9 @@ Pacing: with ``real_time_factor`` > 0 a wall timer keeps sim time at ``real_time
 wall time. With 0 it runs as fast as the graph keeps up: built by the in-process ``crane-ehs
 simulate`` driver (``driven=True``) it publishes one sample per :meth:`HoistNode.publish_next`,
 called after every subscriber has taken the previous one; started on its own (``ros2 run``) it
-stays at most ``pace_window`` samples ahead of the messages on ``pace_topic`` (default
-``ehs/energy``, which ehs_node publishes once per sample it takes), and waits until that topic
-has a publisher and ``joint_states`` a subscriber.
+waits for ``min_subscribers`` joint_states subscribers and a publisher on ``pace_topic``
+(default ``ehs/energy``, which ehs_node publishes once per sample it accepts), sends one sample
+at a time until the first answer, then stays at most ``pace_window`` samples ahead.
 
 Each block of samples is serialized at once (:mod:`crane_ehs.cdr`) and published as bytes;
 subscribers receive ordinary messages.
@@ -194,10 +194,9 @@ class HoistNode(Node):
         own output closes the loop: at most ``pace_window`` samples are published ahead of
         the messages seen on ``pace_topic`` (ehs_node answers every sample it accepts on
         ``ehs/energy``), which keeps that consumer's queue from overflowing; until the first
-        answer, one sample at a time. Samples that are
-        never answered (rejected, or a consumer that restarted) would close the window for
-        good; after ``PACE_TIMEOUT_S`` without an answer they are written off, with a warning
-        and a count in the diagnostics.
+        answer, one sample at a time. Samples never answered (rejected, or a consumer that
+        restarted) would close the window for good; after ``PACE_TIMEOUT_S`` without an
+        answer they are written off, with a warning and a count in the diagnostics.
         """
         topic = self.config.pace_topic
         self._pace_topic = self.resolve_topic_name(topic)
