@@ -26,6 +26,7 @@ import numpy as np
 
 __all__ = ['JointSampleDecoder', 'JointStateEncoder', 'battery_voltage_status', 'clock_block',
            'encode_battery_state', 'encode_clock', 'encode_diagnostic_array', 'encode_float64',
+           'encode_imu',
            'float64_block', 'float64_bytes', 'float64_value', 'split_stamps', 'stamp_ns']
 
 _HDR = b'\x00\x01\x00\x00'
@@ -133,6 +134,28 @@ def encode_battery_state(t_ns: int, f: Mapping[str, Any]) -> bytes:
     w.pack('I', 0)  # cell_temperature
     w.string(f.get('location', ''))
     w.string(f.get('serial_number', ''))
+    return bytes(w.buf)
+
+
+def encode_imu(t_ns: int, frame_id: str, linear_acceleration: tuple[float, float, float],
+               *, orientation_covariance0: float = -1.0,
+               angular_velocity_covariance0: float = -1.0) -> bytes:
+    """
+    CDR of ``sensor_msgs/Imu`` stamped ``t_ns`` [ns] with only ``linear_acceleration``
+    [m/s²] measured: orientation the message default (the identity quaternion), angular
+    velocity zero, their covariance[0] set to the given values (-1: not measured, REP 145),
+    every other covariance zero.
+    """
+    w = _Writer()
+    w.stamp(t_ns)
+    w.string(frame_id)
+    rest8 = (0.0,) * 8
+    w.pack('4d', 0.0, 0.0, 0.0, 1.0, align=8)                  # orientation (x, y, z, w)
+    w.pack('9d', orientation_covariance0, *rest8, align=8)
+    w.pack('3d', 0.0, 0.0, 0.0, align=8)                       # angular_velocity
+    w.pack('9d', angular_velocity_covariance0, *rest8, align=8)
+    w.pack('3d', *linear_acceleration, align=8)
+    w.pack('9d', *(0.0,) * 9, align=8)                         # linear_acceleration_covariance
     return bytes(w.buf)
 
 

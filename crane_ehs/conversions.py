@@ -304,6 +304,18 @@ def hook_imu(t_s: float, accel_up_m_per_s2: float, frame_id: str = 'bottom_block
     return msg
 
 
+def hook_imu_cdr(t_ns: int, accel_up_m_per_s2: float, frame_id: str = 'bottom_block', *,
+                 gravity_m_per_s2: float = GRAVITY_M_PER_S2) -> bytes:
+    """
+    :func:`hook_imu` serialized (stamp ``t_ns`` [ns]), without building the message: for the
+    offline chain, which writes one per measurement for hours.
+    """
+    from crane_ehs.cdr import encode_imu
+
+    return encode_imu(t_ns, frame_id,
+                      (0.0, 0.0, float(accel_up_m_per_s2) + float(gravity_m_per_s2)))
+
+
 def diagnostic_array(t_s: float, statuses: Sequence[Mapping[str, Any]]) -> DiagnosticArray:
     """
     ``diagnostic_msgs/DiagnosticArray`` from dicts with keys ``name``, ``level``

@@ -231,8 +231,8 @@ def _loop(cfg, bag, hoist, harvester, budget, total_n, block_n, record_every, pr
                                  hook_v))
             for k in made:
                 a = (hv[k + 1] - hv[k]) / dt
-                sparse += [(int(t_ns[k]), _IMU,
-                            conversions.hook_imu(float(t_s[k]), a))] * int(done[k])
+                tk_ns = int(t_ns[k])
+                sparse += [(tk_ns, _IMU, conversions.hook_imu_cdr(tk_ns, a))] * int(done[k])
         # Battery and diagnostics once a second for hours: serialized straight from the
         # values (conversions.*_cdr, the bytes rclpy writes for the same messages).
         for k, kind in sorted([(k, 0) for k in batt_k] + [(k, 1) for k in diag_k]):

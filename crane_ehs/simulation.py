@@ -292,8 +292,7 @@ class OfflineRun:
                        chunk_interval_s=self.chunk_interval_s,
                        chunk_size_bytes=self.chunk_size_bytes,
                        compression_level=self.compression_level) as bag:
-            for topic, typ in _TOPICS:
-                bag.add_topic(topic, typ, offered_qos_profiles=_qos_for(topic))
+            bag.add_topics((topic, typ, _qos_for(topic)) for topic, typ in _TOPICS)
             done_n, peak_w, why = run_chain(
                 cfg, bag, hoist, harvester, budget, total_n=total_n, block_n=self.block_n,
                 record_every=self.record_every, progress=self.progress, stop=self.stop,

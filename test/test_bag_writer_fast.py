@@ -309,3 +309,42 @@ def test_zstd_level_changes_only_the_compressed_chunk_bytes(tmp_path):
 def test_bad_compression_level_is_a_clear_error(tmp_path, kw):
     with pytest.raises(ValueError, match='compression_level'):
         BagWriter(tmp_path / 'b', **kw)
+
+
+def test_add_topics_declares_what_add_topic_does_with_one_metadata_write(tmp_path, monkeypatch):
+    """add_topics: the same MCAP file and metadata.yaml as add_topic in turn, one rewrite."""
+    from rclpy.qos import QoSProfile
+
+    topics = [('/a', 'std_msgs/msg/String', None), ('/b', 'std_msgs/msg/Float64',
+                                                    [QoSProfile(depth=5)]),
+              ('/a', 'std_msgs/msg/String', None)]  # a repeat is a no-op, as in add_topic
+    files = {}
+    writes = []
+    real = bag_writer.BagWriter._write_metadata_file
+    monkeypatch.setattr(bag_writer.BagWriter, '_write_metadata_file',
+                        lambda self, final: (writes.append(final), real(self, final)))
+    for how in ('single', 'batchy'):
+        w = BagWriter(tmp_path / how, time_order='clamp')
+        n0 = len(writes)
+        if how == 'single':
+            for topic, typ, qos in topics:
+                w.add_topic(topic, typ, offered_qos_profiles=qos)
+        else:
+            w.add_topics(topics)
+        assert len(writes) - n0 == (2 if how == 'single' else 1)
+        meta = (tmp_path / how / 'metadata.yaml').read_text()
+        w.write('/b', b'\x00\x01\x00\x00' + bytes(8), 5)
+        w.close()
+        files[how] = (meta, (tmp_path / how / f'{how}_0.mcap').read_bytes())
+    assert files['batchy'][0].replace('batchy', 'single') == files['single'][0]
+    assert files['batchy'][1].replace(b'batchy', b'single') == files['single'][1]
+    assert 'std_msgs/msg/Float64' in files['batchy'][0]
+
+
+def test_add_topics_rejects_a_bad_entry_and_keeps_the_earlier_ones(tmp_path):
+    w = BagWriter(tmp_path / 'bag')
+    with pytest.raises(ValueError, match='fully qualified'):
+        w.add_topics([('/ok', 'std_msgs/msg/String'), ('bad name', 'std_msgs/msg/String')])
+    assert w.topics == {'/ok': 'std_msgs/msg/String'}
+    assert 'name: /ok' in (tmp_path / 'bag' / 'metadata.yaml').read_text()
+    w.close()

@@ -254,3 +254,20 @@ def test_diagnostic_encoder_matches_rclpy(statuses, t_ns):
     data = conversions.diagnostic_array_cdr(t_ns, statuses)
     assert len(data) == len(serialize_message(ref))
     assert deserialize_message(data, DiagnosticArray) == ref
+
+
+@settings(max_examples=60, deadline=None)
+@given(a=st.floats(-50.0, 50.0), t_ns=st.integers(0, 10**14))
+def test_imu_encoder_matches_rclpy(a, t_ns):
+    """The offline chain's hook Imu bytes read back as the message rclpy serializes."""
+    from sensor_msgs.msg import Imu
+
+    ref = conversions.hook_imu(0.0, a)
+    ref.header.stamp = conversions.time_from_ns(t_ns)
+    ref_bytes = serialize_message(ref)
+    data = conversions.hook_imu_cdr(t_ns, a)
+    assert len(data) == len(ref_bytes)  # the same layout; rclpy leaves padding uninitialized
+    msg = deserialize_message(data, Imu)
+    assert msg == deserialize_message(ref_bytes, Imu)
+    assert msg.linear_acceleration.z == a + conversions.GRAVITY_M_PER_S2
+    assert msg.orientation_covariance[0] == -1.0 and msg.angular_velocity_covariance[0] == -1.0

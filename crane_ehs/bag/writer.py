@@ -538,6 +538,33 @@ class BagWriter:
             Bad topic or type name, or the topic already exists with another type.
         """
         self._check_open()
+        if self._register_topic(topic, msg_type, offered_qos_profiles, type_hash):
+            self._write_metadata_file(final=False)
+
+    def add_topics(self, topics: Iterable[tuple[str, str] | tuple[str, str, Any]]) -> None:
+        """
+        Declare several topics at once: ``(topic, msg_type[, offered_qos_profiles])`` each.
+
+        The same as :meth:`add_topic` for each in turn, with ``metadata.yaml`` rewritten once
+        at the end instead of after every topic. An invalid entry raises before any later
+        one is declared; the earlier ones stay declared and are written to ``metadata.yaml``.
+        """
+        self._check_open()
+        added = False
+        try:
+            for entry in topics:
+                topic, msg_type, *qos = entry
+                if len(qos) > 1:
+                    msg = f'topic entry {entry!r}: expected (topic, type[, qos profiles])'
+                    raise ValueError(msg)
+                added |= self._register_topic(topic, msg_type, qos[0] if qos else None, None)
+        finally:
+            if added:
+                self._write_metadata_file(final=False)
+
+    def _register_topic(self, topic: str, msg_type: str, offered_qos_profiles: Any,
+                        type_hash: str | None) -> bool:
+        """Declare one topic (no metadata.yaml write); False if it already existed."""
         if not isinstance(topic, str) or not topic.startswith('/') or ' ' in topic:
             msg = f'topic {topic!r} must be a fully qualified name starting with "/"'
             raise ValueError(msg)
@@ -548,7 +575,7 @@ class BagWriter:
             if known != msg_type:
                 msg = f'topic {topic!r} already recorded with type {known}, not {msg_type}'
                 raise ValueError(msg)
-            return
+            return False
         if offered_qos_profiles is None:
             profiles = [_qos.default_profile()]
         else:
@@ -561,7 +588,7 @@ class BagWriter:
             except BagError as exc:
                 # rosbag2 records such topics with an empty 'unknown' definition.
                 warnings.warn(f'{self.file_path}: {exc}; schema left empty', RuntimeWarning,
-                              stacklevel=2)
+                              stacklevel=3)
                 encoding, text, installed_hash = 'unknown', '', ''
             schema_id = self._mcap.register_schema(msg_type, encoding, text.encode('utf-8'))
             self._schemas[msg_type] = schema_id
@@ -578,7 +605,7 @@ class BagWriter:
         self._channel_counts[channel_id] = 0
         self._topics.append({'name': topic, 'type': msg_type, 'offered_qos_profiles': profiles,
                              'type_description_hash': digest})
-        self._write_metadata_file(final=False)
+        return True
 
     @property
     def topics(self) -> dict[str, str]:

@@ -326,8 +326,14 @@ def rhs(t, x, p, ctrl, dx, aux):
 @numba.njit(cache=True, error_model='numpy')
 def rk4_step(t, x, h, p, ctrl, k1, k2, k3, k4, xt, aux):
     """One classical RK4 step of size ``h`` in place on ``x``."""
-    n = x.shape[0]
     rhs(t, x, p, ctrl, k1, aux)
+    rk4_rest(t, x, h, p, ctrl, k1, k2, k3, k4, xt, aux)
+
+
+@numba.njit(cache=True, error_model='numpy')
+def rk4_rest(t, x, h, p, ctrl, k1, k2, k3, k4, xt, aux):
+    """:func:`rk4_step` with ``k1 = f(t, x)`` already evaluated."""
+    n = x.shape[0]
     for i in range(n):
         xt[i] = x[i] + 0.5 * h * k1[i]
     rhs(t + 0.5 * h, xt, p, ctrl, k2, aux)
@@ -376,7 +382,12 @@ def advance_kernel(x, t0, p, ctrl, n_samples, sample_dt, n_sub, stop_kind, stop_
     for i in range(n_samples):
         ti = t0 + i * sample_dt
         for j in range(n_sub):
-            rk4_step(ti + j * h, x, h, p, ctrl, k1, k2, k3, k4, xt, aux)
+            # From the second interval on, k1 of the first sub-step is the derivative written
+            # out at the end of the previous one: f at the same time (t0 + i dt, computed by
+            # the same expression) and the same state.
+            if i == 0 or j > 0:
+                rhs(ti + j * h, x, p, ctrl, k1, aux)
+            rk4_rest(ti + j * h, x, h, p, ctrl, k1, k2, k3, k4, xt, aux)
         if flush_subnormal:
             for k in range(n):
                 if x[k] != 0.0 and abs(x[k]) < TINY:
