@@ -37,13 +37,23 @@ def test_single_design_equals_harvester_stream_on_periodic_orbits():
     # Periodic (non-chaotic) responses: the stream and the batch follow the same orbit.
     t, a, w = _sheave(40.0)
     edges = window_edges(t, 0.5)
-    designs = [EhsParams(l_e_m=0.0879), EhsParams(l_e_m=0.15), EhsParams(l_e_m=0.005),
-               EhsParams(l_e_m=0.12, r_z_ohm=3e5), EhsParams(l_e_m=0.15, i_wh=20.0)]
+    designs = [EhsParams(l_e_m=0.15), EhsParams(l_e_m=0.005), EhsParams(l_e_m=0.15, i_wh=20.0),
+               EhsParams(l_e_m=0.14, r_z_ohm=5e5), EhsParams(l_e_m=0.13),
+               EhsParams(l_e_m=0.11, i_wh=10.0), EhsParams(l_e_m=0.15, r_z_ohm=3e5),
+               EhsParams(l_e_m=0.15, i_wh=15.0), EhsParams(l_e_m=0.005, i_wh=20.0),
+               # A crank turning 0.6 rad per sample: beyond the SIMD lanes' one-sub-step
+               # path, so its whole group takes the scalar interval.
+               EhsParams(l_e_m=0.15, i_wh=400.0)]
     assert len(designs) > GROUP   # more than one thread group
     res = harvest_designs(_duty(t, a, w), designs, trace_step_s=0.5)
     for i, p in enumerate(designs):
         ref = harvest_trajectory(t, a, w, p)
         u, e = ref['voltage_v'], ref['energy_j']
+        # Non-chaotic, checked: a 1e-12 rad offset of the sheave angle (~1e-14 of it) moves
+        # the energy by far less than the tolerance. (The paper's l_e = 0.0879 m fails this
+        # over 40 s: its transient amplifies round-off a million-fold.)
+        e_off = harvest_trajectory(t, a + 1e-12, w, p)['energy_j'][-1]
+        assert abs(e_off / e[-1] - 1.0) < 1e-8, p
         # The decimated power trace, integrated back to the energy at the window edges.
         e_edges = np.concatenate([[0.0], np.cumsum(res['power_w'][i] * np.diff(t[edges]))])
         np.testing.assert_allclose(e_edges, e[edges], rtol=1e-9, atol=1e-9 * e[-1])

@@ -75,7 +75,7 @@ __all__ = [
 COLD_EVERY = 10
 
 #: Designs advanced together by one thread (independent dependency chains interleaved).
-GROUP = 4
+GROUP = 8
 
 _STATUS_TEXT = {
     _hk.ERR_NONFINITE: 'non-finite sample',
@@ -245,6 +245,17 @@ def _run_group(coef, d0, d1, t, a, r, resync, edges, every, do_budget, st, pa, e
     """Designs ``d0:d1`` over the whole duty: harvester per sample, budget per window."""
     k_n = d1 - d0
     ccs = [_row(coef, d0 + j) for j in range(k_n)]
+    cf = np.ascontiguousarray(coef[d0:d1].T)
+    lim = np.empty(3)
+    lim[0] = cf[_hk.C_INV_MAX_SUB].max()
+    lim[1] = cf[_hk.C_STEPS_PER_RAD].max()
+    lim[2] = np.abs(cf[_hk.C_IWH]).max()
+    nx = np.zeros(k_n)
+    nv = np.zeros(k_n)
+    nu = np.zeros(k_n)
+    ne = np.zeros(k_n)
+    ncb = np.zeros(k_n)
+    nsb = np.zeros(k_n)
     xs = np.zeros(k_n)
     vs = np.zeros(k_n)
     us = np.zeros(k_n)
@@ -286,13 +297,41 @@ def _run_group(coef, d0, d1, t, a, r, resync, edges, every, do_budget, st, pa, e
                 cbs[j] = math.cos(ccs[j][_hk.C_IWH] * a1)
                 sbs[j] = math.sin(ccs[j][_hk.C_IWH] * a1)
                 cnt[j] = 0.0
+        elif not (math.isfinite(t1) and math.isfinite(a1) and math.isfinite(r1)
+                  and t1 > t0):
+            # Bad samples stop every design still running, as _interval would one by one.
+            stt = _hk.ERR_NONFINITE if not (math.isfinite(t1) and math.isfinite(a1)
+                                           and math.isfinite(r1)) else _hk.ERR_TIME
+            for j in range(k_n):
+                if status[j] == 0:
+                    status[j] = stt
+                    where[j] = i
         else:
+            # All designs of the group on the one-sub-step path in SIMD lanes, unless one
+            # of them may need more: then each takes the scalar interval.
+            fast = _hk.lanes_fit(lim, t0, a0, r0, t1, a1, r1)
+            if fast:
+                _hk.lanes_interval(cf, k_n, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs,
+                                   nx, nv, nu, ne, ncb, nsb)
             for j in range(k_n):
                 if status[j] != 0:
                     continue
-                stt, x, v, u, e, cb, sb, c = _hk._interval(
-                    ccs[j], t0, a0, r0, xs[j], vs[j], us[j], es[j], cbs[j], sbs[j], cnt[j],
-                    t1, a1, r1)
+                if not fast:
+                    stt, x, v, u, e, cb, sb, c = _hk._interval(
+                        ccs[j], t0, a0, r0, xs[j], vs[j], us[j], es[j], cbs[j], sbs[j],
+                        cnt[j], t1, a1, r1)
+                else:
+                    x, v, u, e = nx[j], nv[j], nu[j], ne[j]
+                    stt = 0
+                    if not (math.isfinite(x) and math.isfinite(v) and math.isfinite(u)
+                            and math.isfinite(e)):
+                        stt = _hk.ERR_STATE
+                    cb, sb = ncb[j], nsb[j]
+                    c = cnt[j] + 1.0
+                    if c >= _hk.REANCHOR:
+                        cb = math.cos(ccs[j][_hk.C_IWH] * a1)
+                        sb = math.sin(ccs[j][_hk.C_IWH] * a1)
+                        c = 0.0
                 if stt != 0:
                     status[j] = stt
                     where[j] = i

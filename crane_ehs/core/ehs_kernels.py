@@ -262,6 +262,160 @@ def _interval(c, t0, a0, r0, x, v, u, e, cb, sb, count, t1, a1, r1):
     return OK, x, v, u, e, cb, sb, count
 
 
+@numba.njit(cache=True, inline='always', fastmath=_FM)
+def _lane_sincos(d):
+    """(cos d, sin d) as :func:`_small_sincos` computes them, without a branch (both series,
+    one selected), so that a loop over designs vectorizes. Valid for |d| <= 0.5."""
+    d2 = d * d
+    c_short = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320))))
+    s_short = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
+        1.0 / 362880)))))
+    c_long = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (
+        1.0 / 40320 + d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600 + d2 * (
+            -1.0 / 87178291200.0)))))))
+    s_long = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
+        1.0 / 362880 + d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800.0 + d2 * (
+            -1.0 / 1307674368000.0))))))))
+    short = abs(d) <= 0.1
+    return (c_short if short else c_long), (s_short if short else s_long)
+
+
+@numba.njit(cache=True, inline='always', fastmath=_FM)
+def lanes_interval(cf, n_lanes, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs,
+                   nx, nv, nu, ne, ncb, nsb):
+    """
+    One sample interval for ``n_lanes`` designs at once, on the one-sub-step path of
+    :func:`_interval` (its arithmetic, written without branches so the loop over designs
+    runs in SIMD lanes).
+
+    ``cf`` is the coefficient matrix transposed, shape (N_COEF, >= n_lanes): row ``C_*``
+    holds that coefficient of every design. States ``xs, vs, us, es, cbs, sbs`` are read;
+    the results go to ``nx, nv, nu, ne, ncb, nsb``. Only for samples where
+    :func:`lanes_fit` holds (otherwise :func:`_interval` per design), finite, with
+    ``t1 > t0``; re-anchoring, finiteness of the result and the sample count are the
+    caller's.
+    """
+    h = t1 - t0
+    da = a1 - a0
+    span = max(abs(da), abs(r0) * h, abs(r1) * h)
+    r0h = r0 * h
+    r1h = r1 * h
+    inv_h = 1.0 / h
+    inv_h2 = inv_h * inv_h
+    acc0 = (6.0 * da - 4.0 * r0h - 2.0 * r1h) * inv_h2
+    offm = 0.125 * (r0h - r1h) + 0.5 * da
+    wm = (1.5 * da - 0.25 * (r0h + r1h)) * inv_h
+    accm = (r1h - r0h) * inv_h2
+    acce = (2.0 * r0h + 4.0 * r1h - 6.0 * da) * inv_h2
+    iwh_r = cf[C_IWH]
+    rho_r = cf[C_RHO]
+    r5_r = cf[C_R5]
+    lin_r = cf[C_LIN]
+    k3_r = cf[C_K3]
+    k5_r = cf[C_K5]
+    h2_r = cf[C_2H]
+    sig_r = cf[C_SIGMA]
+    mu_r = cf[C_MU]
+    psi_r = cf[C_PSI]
+    g_r = cf[C_INV_RZ]
+    w6 = h / 6.0
+    for j in range(n_lanes):
+        iwh = iwh_r[j]
+        rho = rho_r[j]
+        r5 = r5_r[j]
+        cb = cbs[j]
+        sb = sbs[j]
+        dm = iwh * offm
+        de = iwh * da
+        # _qdd at s = 0, 1/2, 1 with cos/sin of phi5 rotated by the series (_rotate).
+        w5 = iwh * r0
+        a5 = iwh * acc0
+        q0 = r5 * ((cb + rho * (2.0 * cb * cb - 1.0)) * w5 * w5
+                   + (sb + 0.5 * rho * (2.0 * sb * cb)) * a5)
+        cd, sd = _lane_sincos(dm)
+        cm = cb * cd - sb * sd
+        sm = sb * cd + cb * sd
+        cd, sd = _lane_sincos(de)
+        c1 = cb * cd - sb * sd
+        s1 = sb * cd + cb * sd
+        w5 = iwh * wm
+        a5 = iwh * accm
+        qm = r5 * ((cm + rho * (2.0 * cm * cm - 1.0)) * w5 * w5
+                   + (sm + 0.5 * rho * (2.0 * sm * cm)) * a5)
+        w5 = iwh * r1
+        a5 = iwh * acce
+        q1 = r5 * ((c1 + rho * (2.0 * c1 * c1 - 1.0)) * w5 * w5
+                   + (s1 + 0.5 * rho * (2.0 * s1 * c1)) * a5)
+        # _rk4 with _accel written out.
+        lin = lin_r[j]
+        k3 = k3_r[j]
+        k5 = k5_r[j]
+        c2h = h2_r[j]
+        sig = sig_r[j]
+        mu = mu_r[j]
+        psi = psi_r[j]
+        g = g_r[j]
+        x = xs[j]
+        v = vs[j]
+        u = us[j]
+        e = es[j]
+        xx = x * x
+        k1v = -c2h * v - x * (lin + xx * (k3 + k5 * xx)) - sig * u - q0
+        k1u = mu * v - psi * u
+        k1e = g * u * u
+        x2 = x + 0.5 * h * v
+        v2 = v + 0.5 * h * k1v
+        u2 = u + 0.5 * h * k1u
+        xx = x2 * x2
+        k2v = -c2h * v2 - x2 * (lin + xx * (k3 + k5 * xx)) - sig * u2 - qm
+        k2u = mu * v2 - psi * u2
+        k2e = g * u2 * u2
+        x3 = x + 0.5 * h * v2
+        v3 = v + 0.5 * h * k2v
+        u3 = u + 0.5 * h * k2u
+        xx = x3 * x3
+        k3v = -c2h * v3 - x3 * (lin + xx * (k3 + k5 * xx)) - sig * u3 - qm
+        k3u = mu * v3 - psi * u3
+        k3e = g * u3 * u3
+        x4 = x + h * v3
+        v4 = v + h * k3v
+        u4 = u + h * k3u
+        xx = x4 * x4
+        k4v = -c2h * v4 - x4 * (lin + xx * (k3 + k5 * xx)) - sig * u4 - q1
+        k4u = mu * v4 - psi * u4
+        k4e = g * u4 * u4
+        nx[j] = x + w6 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        nv[j] = v + w6 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
+        nu[j] = u + w6 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u)
+        ne[j] = e + w6 * (k1e + 2.0 * k2e + 2.0 * k3e + k4e)
+        ncb[j] = c1
+        nsb[j] = s1
+
+
+@numba.njit(cache=True, inline='always', fastmath=_FM)
+def lanes_fit(lim, t0, a0, r0, t1, a1, r1):
+    """
+    Whether every lane can take :func:`lanes_interval` for these samples: one sub-step and
+    rotations within the series' range. ``lim`` holds the lanes' largest
+    ``C_INV_MAX_SUB``, ``C_STEPS_PER_RAD`` and ``|C_IWH|`` (:func:`lane_limits`); products
+    round monotonically, so no lane exceeds a bound its largest coefficient meets. (Kept out
+    of :func:`lanes_interval`: a branch there stops its loop from vectorizing.)
+    """
+    h = t1 - t0
+    da = a1 - a0
+    span = max(abs(da), abs(r0) * h, abs(r1) * h)
+    offm = 0.125 * (r0 * h - r1 * h) + 0.5 * da
+    return not (h * lim[0] > 1.000001 or span * lim[1] > 1.000001
+                or lim[2] * abs(offm) > 0.5 or lim[2] * abs(da) > 0.5)
+
+
+def lane_limits(cf: np.ndarray) -> np.ndarray:
+    """The bounds :func:`lanes_interval` tests: largest 1/max sub-step [1/s], sub-steps per
+    radian [1/rad] and |i_wh| [-] over the lanes of ``cf`` (N_COEF, lanes)."""
+    return np.array([cf[C_INV_MAX_SUB].max(), cf[C_STEPS_PER_RAD].max(),
+                     np.abs(cf[C_IWH]).max()])
+
+
 @numba.njit(cache=True, inline='always')
 def _coef_tuple(c):
     """The coefficient vector as a tuple: kept in registers, never re-read after a store."""
