@@ -8,9 +8,12 @@ each) on one duty in one compiled call, threaded over designs (:func:`run_design
 1. per sheave sample, the streaming harvester of :class:`~crane_ehs.core.ehs.HarvesterStream`
    for every design — the same inlined interval integrator (cubic Hermite sheave angle,
    crank-crosshead base acceleration, RK4 sub-steps) over the shared samples
-   ``(t, phi4, phi4')``. A thread advances a group of designs sample by sample. Per design
-   it keeps the energy at the window edges, peak ``|u|`` and peak ``|x|``; never per-sample
-   states, so memory is ``N x trace points``, not ``N x samples``;
+   ``(t, phi4, phi4')``. A thread advances a group of :data:`GROUP` designs sample by
+   sample, in SIMD lanes (:func:`~crane_ehs.core.ehs_kernels.lanes_interval`, the one-sub-step
+   path without per-lane branches; a sample on which any design of the group needs
+   sub-steps takes the scalar interval for each). Per design it keeps the energy at the
+   window edges, peak ``|u|`` and peak ``|x|``; never per-sample states, so memory is
+   ``N x trace points``, not ``N x samples``;
 2. per window of ``budget_step_s``, the sensor-node budget kernel of
    :mod:`crane_ehs.core.budget_kernel` on each design's window-mean power, twice per design:
    from the design's own initial storage state (energy margin, reports delivered) and from
@@ -31,11 +34,13 @@ The figures of merit of one duty (:func:`judge`, an adapter to the one verdict o
     reports_per_h = reports completed / duty length                 [1/h]
     cold_start_s  = time of the first report from an empty store    [s] (inf: never)
 
-The harvester stage equals ``HarvesterStream.push_block`` fed the same samples (same
-arithmetic; a test holds it to 1e-9); the budget sees the harvest as window means of exact
-energy increments (``budget_step_s``, default 0.1 s) instead of per-sample means, which
-changes the charger's efficiency lookup slightly (the design command re-runs the chosen
-design through the full offline chain and reports the difference). Pure numpy/numba; no ROS.
+The harvester stage equals ``HarvesterStream.push_block`` fed the same samples (the same
+arithmetic, but for the rounding of fused multiply-adds in the SIMD lanes: a test holds it to
+1e-9 on non-chaotic orbits and the mean power to 1 % on chaotic ones); the budget sees the
+harvest as window means of exact energy increments (``budget_step_s``, default 0.01 s)
+instead of per-sample means, which changes the charger's efficiency lookup slightly (the
+design command re-runs the chosen design through the full offline chain and reports the
+difference). Pure numpy/numba; no ROS.
 """
 
 from __future__ import annotations
@@ -74,7 +79,8 @@ __all__ = [
 #: The empty-store (cold-start) run steps this many budget windows at a time.
 COLD_EVERY = 10
 
-#: Designs advanced together by one thread (independent dependency chains interleaved).
+#: Designs advanced together by one thread, in SIMD lanes (eight doubles fill one AVX-512
+#: register or two AVX2 ones; fewer leave the vector loop to its scalar remainder).
 GROUP = 8
 
 _STATUS_TEXT = {

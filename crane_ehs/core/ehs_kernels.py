@@ -264,8 +264,12 @@ def _interval(c, t0, a0, r0, x, v, u, e, cb, sb, count, t1, a1, r1):
 
 @numba.njit(cache=True, inline='always', fastmath=_FM)
 def _lane_sincos(d):
-    """(cos d, sin d) as :func:`_small_sincos` computes them, without a branch (both series,
-    one selected), so that a loop over designs vectorizes. Valid for |d| <= 0.5."""
+    """
+    (cos d, sin d) as :func:`_small_sincos` computes them, without a branch.
+
+    Both series are evaluated and one selected, so that a loop over designs vectorizes.
+    Valid for |d| <= 0.5.
+    """
     d2 = d * d
     c_short = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320))))
     s_short = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
@@ -297,7 +301,6 @@ def lanes_interval(cf, n_lanes, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs
     """
     h = t1 - t0
     da = a1 - a0
-    span = max(abs(da), abs(r0) * h, abs(r1) * h)
     r0h = r0 * h
     r1h = r1 * h
     inv_h = 1.0 / h
@@ -397,7 +400,7 @@ def lanes_fit(lim, t0, a0, r0, t1, a1, r1):
     """
     Whether every lane can take :func:`lanes_interval` for these samples: one sub-step and
     rotations within the series' range. ``lim`` holds the lanes' largest
-    ``C_INV_MAX_SUB``, ``C_STEPS_PER_RAD`` and ``|C_IWH|`` (:func:`lane_limits`); products
+    ``C_INV_MAX_SUB``, ``C_STEPS_PER_RAD`` and ``|C_IWH|``; products
     round monotonically, so no lane exceeds a bound its largest coefficient meets. (Kept out
     of :func:`lanes_interval`: a branch there stops its loop from vectorizing.)
     """
@@ -407,13 +410,6 @@ def lanes_fit(lim, t0, a0, r0, t1, a1, r1):
     offm = 0.125 * (r0 * h - r1 * h) + 0.5 * da
     return not (h * lim[0] > 1.000001 or span * lim[1] > 1.000001
                 or lim[2] * abs(offm) > 0.5 or lim[2] * abs(da) > 0.5)
-
-
-def lane_limits(cf: np.ndarray) -> np.ndarray:
-    """The bounds :func:`lanes_interval` tests: largest 1/max sub-step [1/s], sub-steps per
-    radian [1/rad] and |i_wh| [-] over the lanes of ``cf`` (N_COEF, lanes)."""
-    return np.array([cf[C_INV_MAX_SUB].max(), cf[C_STEPS_PER_RAD].max(),
-                     np.abs(cf[C_IWH]).max()])
 
 
 @numba.njit(cache=True, inline='always')
