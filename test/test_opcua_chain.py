@@ -91,7 +91,7 @@ def offline_energy_j():
     return out
 
 
-def _run_chain(sample_hz, rate):
+def _run_chain(sample_hz, rate, **bridge_params):
     th = ServerThread()
     srv = CraneServer(port=free_port())
     th.call(srv.start())
@@ -99,7 +99,7 @@ def _run_chain(sample_hz, rate):
         with Graph() as g:
             bridge = g.add(OpcUaBridge, params={'endpoint': srv.endpoint,
                                                 'publishing_interval_ms': 20.0,
-                                                'publisher_depth': 20000})
+                                                'publisher_depth': 20000, **bridge_params})
             # Deep queues: the test runs the crane faster than real time.
             ehs = g.add(EhsNode, params={'queue_depth': 20000})
             sensor = g.add(SensorNode, params={'hook_joint': 'bottom_block_sheave',
@@ -151,6 +151,38 @@ def test_live_chain_matches_offline(offline_energy_j, sample_hz, rate, tol):
     rejected = {k: v for k, v in status['values'].items() if k.startswith('rejected') and v}
     assert rejected == {'rejected_bad_status': 2}
     assert status['level'] == 1
+
+
+SHEAVE_AXIS_PATH = ('CranesHoists:Crane/Machinery:Components/CranesHoists:Hoist/Robotics:Axes/'
+                    '1:BottomBlockSheave')
+
+
+@pytest.mark.parametrize('sample_hz, rate, tol', [(100.0, 2.5, 0.02), (20.0, 10.0, 0.05)])
+def test_live_chain_on_the_sheave_axis_matches_offline(offline_energy_j, sample_hz, rate, tol):
+    """
+    The sheave encoder of a monitoring retrofit: the bridge reads the bottom-block sheave axis
+    (angle and rate, kind joint_state), so the live chain runs on the quantity the offline
+    chain runs on, the model's sheave angle: no reeving mapping between them.
+    """
+    served, n_lead, bridge, ehs, sensor, status = _run_chain(
+        sample_hz, rate, axis_path=SHEAVE_AXIS_PATH, kind='joint_state')
+    assert served == n_lead + int(round(DURATION_S * sample_hz))
+    assert bridge.client.variables.units['position'].code == 'RAD'
+    assert bridge.client.variables.units['speed'].code == '2A'
+    # Angle and rate are paired by SourceTimestamp: one sheave sample per served sample.
+    assert status['values']['accepted'] >= 2 * served
+    assert status['values']['rejected_unpaired'] == 0
+    assert ehs.gate.rejected == 0
+    e = ehs.harvester.energy_j
+    assert math.isfinite(e) and e > 1e-5
+    ref = offline_energy_j
+    print(f"{sample_hz:g} Hz, sheave axis: live / offline energy = {e / ref['sheave']:.4f} "
+          f"(sheave angle), {e / ref['hook']:.4f} (hook speed)")
+    assert e == pytest.approx(ref['sheave'], rel=tol)
+    assert sensor.energy_seen_j == pytest.approx(e, rel=1e-12)
+    # Rejected: the two 'waiting for initial data' values (angle and rate) found at subscribe.
+    rejected = {k: v for k, v in status['values'].items() if k.startswith('rejected') and v}
+    assert rejected == {'rejected_bad_status': 2}
 
 
 def test_unreachable_endpoint_fails_construction_with_one_line(ros_context):

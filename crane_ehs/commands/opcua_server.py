@@ -3,9 +3,10 @@ Serve a crane over OPC UA, shaped like OPC 40020-1 (Cranes and Hoists).
 
 The hoisting axis of a CraneMotionDeviceSystem (ActualPosition = hook height [m],
 ActualSpeed [m/s], ActualAcceleration [m/s^2], ActualLoad/Mass [kg], brake state, with
-EngineeringUnits and EURange) is fed by the hoist model running a scenario, in real time or
---rate times faster, or by a recording (--from: a bag with /crane/joint_states or a
-`crane-ehs hoist` CSV). See docs/opcua.md.
+EngineeringUnits and EURange) and the bottom-block sheave as a second axis (angle [rad],
+rate [rad/s]) are fed by the hoist model running a scenario, in real time or --rate times
+faster, or by a recording (--from: a bag with /crane/joint_states or a `crane-ehs hoist`
+CSV; the sheave axis only if the recording has the sheave). See docs/opcua.md.
 
 Examples:
   crane-ehs opcua-server                               # opc.tcp://127.0.0.1:4840
@@ -85,8 +86,13 @@ def run(args: argparse.Namespace) -> int:
     security = args.security or (('Basic256Sha256_Sign', 'Basic256Sha256_SignAndEncrypt')
                                  if args.cert else ('None',))
     users = read_user_file(args.users) if args.users else None
+    sheave = True
     if args.source:
         samples = recording_samples(args.source, load_mass_kg=args.load_mass)
+        sheave = samples.has_sheave
+        if not sheave:
+            print(f'crane-ehs opcua-server: note: no bottom-block sheave axis served '
+                  f'({samples.sheave_absent})', file=sys.stderr)
     else:
         from crane_ehs.simulation import ChainConfig
 
@@ -94,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
         samples = hoist_samples(cfg, sample_hz=args.sample_rate, lead_in_s=args.lead_in)
     server = CraneServer(host=args.host, port=args.port, nodesets_dir=args.nodesets,
                          security=tuple(security), certificate_file=args.cert,
-                         private_key_file=args.key, users=users)
+                         private_key_file=args.key, users=users, sheave_axis=sheave)
 
     async def main() -> int:
         try:

@@ -86,7 +86,11 @@ async def _browse_path(client, path: str):
 
 
 async def _discover(client):
-    """The hoisting axis: the Axes of the CraneMotionDevice whose category is HOIST (0)."""
+    """
+    The hoisting axis: in the Axes of the CraneMotionDevice whose category is HOIST (0), its
+    one CraneAxisType axis. Plain Robotics AxisType axes there (a sheave encoder, say) are
+    other axes of the hoist; one is taken only when the hoist has no CraneAxisType axis.
+    """
     from asyncua import ua
 
     ns_array = await client.get_namespace_array()
@@ -97,7 +101,8 @@ async def _discover(client):
                '(CranesHoists) namespace to browse for the hoisting axis')
         raise StartupError(msg)
     device_type = ua.NodeId(1392, idx[NS_CRANES])
-    axis_types = {ua.NodeId(1369, idx[NS_CRANES]), ua.NodeId(16601, idx[NS_ROBOTICS])}
+    crane_axis_type = ua.NodeId(1369, idx[NS_CRANES])
+    axis_types = {crane_axis_type, ua.NodeId(16601, idx[NS_ROBOTICS])}
     hoists, axes_seen = [], []
     frontier, depth = [client.nodes.objects], 0
     while frontier and depth < 6:
@@ -122,13 +127,15 @@ async def _discover(client):
         except (ua.UaStatusCodeError, TypeError, ValueError):
             continue
         axes = await dev.get_child([ua.QualifiedName('Axes', idx[NS_ROBOTICS])])
-        found = [a for a in await axes.get_children(nodeclassmask=ua.NodeClass.Object)
-                 if await a.read_type_definition() in axis_types]
+        typed = [(a, await a.read_type_definition())
+                 for a in await axes.get_children(nodeclassmask=ua.NodeClass.Object)]
+        found = ([a for a, td in typed if td == crane_axis_type]
+                 or [a for a, td in typed if td in axis_types])
         if len(found) == 1:
             return found[0]
         if found:
             names = [(await a.read_browse_name()).Name for a in found]
-            msg = f'hoist motion device has {len(found)} axes {names}: give axis_path'
+            msg = f'hoist motion device has {len(found)} hoisting axes {names}: give axis_path'
             raise StartupError(msg)
     msg = ('no hoist motion device (CraneMotionDeviceType with CraneMotionDeviceCategory '
            'HOIST) with an axis found under Objects; give axis_path or node ids')
@@ -205,7 +212,8 @@ async def resolve_axis(client, params: BridgeParams, *, warn=print) -> AxisVaria
                               else f'ParameterSet/{browse}')
             except ua.UaStatusCodeError:
                 if var in wanted:
-                    msg = f'hoisting axis has no ParameterSet/{browse}'
+                    axis_name = (await axis.read_browse_name()).Name
+                    msg = f'axis {axis_name} has no ParameterSet/{browse}'
                     raise StartupError(msg) from None
     units = {}
     for var in list(nodes):

@@ -10,21 +10,37 @@ Address space (browse names in the companion specifications' namespaces)::
           └─ CranesHoists:Hoist              CraneMotionDeviceType
              ├─ CranesHoists:CraneMotionDeviceCategory = 0 (HOIST)
              └─ Robotics:Axes
-                └─ CranesHoists:HoistingAxis CraneAxisType (subtype of Robotics AxisType)
-                   ├─ DI:ParameterSet
-                   │  ├─ Robotics:ActualPosition      Double, AnalogUnitType, MTR  hook height
-                   │  ├─ Robotics:ActualSpeed         Double, AnalogUnitType, MTS  (up +)
-                   │  └─ Robotics:ActualAcceleration  Double, AnalogUnitType, MSK
-                   ├─ CranesHoists:ActualLoad        LoadType
-                   │  └─ Robotics:Mass                Double, AnalogUnitType, KGM
-                   └─ CranesHoists:HoistBrake        BrakeType
-                      └─ DI:ParameterSet/CranesHoists:BrakeReleased  Boolean
+                ├─ CranesHoists:HoistingAxis CraneAxisType (subtype of Robotics AxisType)
+                │  ├─ Robotics:MotionProfile       = 3 (LINEAR)
+                │  ├─ DI:ParameterSet
+                │  │  ├─ Robotics:ActualPosition      Double, AnalogUnitType, MTR  hook height
+                │  │  ├─ Robotics:ActualSpeed         Double, AnalogUnitType, MTS  (up +)
+                │  │  └─ Robotics:ActualAcceleration  Double, AnalogUnitType, MSK
+                │  ├─ CranesHoists:ActualLoad        LoadType
+                │  │  └─ Robotics:Mass                Double, AnalogUnitType, KGM
+                │  └─ CranesHoists:HoistBrake        BrakeType
+                │     └─ DI:ParameterSet/CranesHoists:BrakeReleased  Boolean
+                └─ 1:BottomBlockSheave       Robotics AxisType (the harvester's pulley)
+                   ├─ Robotics:MotionProfile       = 2 (ROTARY_ENDLESS)
+                   └─ DI:ParameterSet
+                      ├─ Robotics:ActualPosition      Double, AnalogUnitType, RAD  angle φ4
+                      ├─ Robotics:ActualSpeed         Double, AnalogUnitType, 2A   (rad/s)
+                      └─ Robotics:ActualAcceleration  Double, AnalogUnitType, 2B   (rad/s²)
 
 Every AnalogUnitType variable carries ``EngineeringUnits`` (UNECE code, see
 :mod:`crane_ehs.opcua.units`) and ``EURange``. With ``nodesets_dir`` the official NodeSet2
 files (DI, Machinery, Robotics, CranesHoists) are imported first and the instances get the
 official types; without, the types are created with the specifications' NodeIds and browse
 names but without their other members (docs/opcua.md lists what is modelled).
+
+``BottomBlockSheave`` is not in the companion specification: it is what a monitoring retrofit
+adds, an encoder on the bottom-block sheave that drives the harvester, served as one more
+axis of the hoist (the ``Axes`` folder of a CraneMotionDeviceType holds any number of
+Robotics AxisType instances). Its browse name is in the server's own namespace (index 1, the
+application URI). The angle is continuous (not wrapped to one turn), with the model's sign.
+It exists only when the data source has the sheave: the hoist model always, a recording when
+it carries the ``bottom_block_sheave`` joint (bag) or its ``bottom_block_sheave_position`` /
+``_velocity`` columns (CSV).
 """
 
 from __future__ import annotations
@@ -43,8 +59,8 @@ import numpy as np
 from crane_ehs.opcua import NS_CRANES, NS_DI, NS_MACHINERY, NS_ROBOTICS
 from crane_ehs.opcua.units import UNECE_NAMESPACE, UNITS, unit_id
 
-__all__ = ['NODESET_FILES', 'CraneServer', 'ServerSample', 'ServerThread', 'hoist_samples',
-           'read_user_file', 'recording_samples', 'serve']
+__all__ = ['NODESET_FILES', 'SHEAVE_AXIS', 'CraneServer', 'Recording', 'ServerSample',
+           'ServerThread', 'hoist_samples', 'read_user_file', 'recording_samples', 'serve']
 
 _log = logging.getLogger('crane_ehs.opcua.server')
 
@@ -60,13 +76,21 @@ _TYPES = {
     'CraneAxisType': (NS_CRANES, 1369), 'BrakeType': (NS_CRANES, 1556),
     'ComponentsType': (NS_MACHINERY, 1006),
 }
+#: Browse name (in the server's own namespace, index 1) of the bottom-block sheave axis.
+SHEAVE_AXIS = 'BottomBlockSheave'
+# Robotics AxisMotionProfileEnumeration values.
+_LINEAR, _ROTARY_ENDLESS = 3, 2
 _SUBTYPE_OF = {'CraneMotionDeviceSystemType': 'MotionDeviceSystemType',
                'CraneMotionDeviceType': 'MotionDeviceType', 'CraneAxisType': 'AxisType'}
 
 
 @dataclasses.dataclass(frozen=True)
 class ServerSample:
-    """One served sample: sim time [s] and the hoisting axis in SI."""
+    """
+    One served sample: sim time [s], the hoisting axis in SI and, if the source has it, the
+    bottom-block sheave (angle φ4 [rad], rate [rad/s], angular acceleration [rad/s^2]; ``None``
+    leaves the sheave axis unchanged at this sample).
+    """
 
     t_s: float
     position_m: float
@@ -74,6 +98,9 @@ class ServerSample:
     acceleration_m_per_s2: float
     load_mass_kg: float
     brake_released: bool
+    sheave_angle_rad: float | None = None
+    sheave_rate_rad_per_s: float | None = None
+    sheave_acceleration_rad_per_s2: float | None = None
 
 
 class _Users:
@@ -131,8 +158,12 @@ class CraneServer:
         ``{name: password}``: sessions must log in with one of them (no anonymous access).
     units : dict, optional
         UNECE codes served instead of the SI ones, by variable (``'position'``, ``'speed'``,
-        ``'acceleration'``, ``'load_mass'``), e.g. ``{'position': 'MMT'}`` serves mm; values
-        are converted to them.
+        ``'acceleration'``, ``'load_mass'``, ``'sheave_position'``, ``'sheave_speed'``,
+        ``'sheave_acceleration'``), e.g. ``{'position': 'MMT'}`` serves mm; values are
+        converted to them.
+    sheave_axis : bool
+        Serve the bottom-block sheave axis (:data:`SHEAVE_AXIS`); off for a source without
+        the sheave, so no axis without data appears.
     """
 
     def __init__(self, *, host: str = '127.0.0.1', port: int = 4840,
@@ -141,7 +172,7 @@ class CraneServer:
                  private_key_file: str | Path | None = None,
                  users: dict[str, str] | None = None,
                  application_uri: str = 'urn:crane_ehs:opcua-server',
-                 units: dict[str, str] | None = None):
+                 units: dict[str, str] | None = None, sheave_axis: bool = True):
         self.endpoint = f'opc.tcp://{host}:{port}'
         self.nodesets_dir = Path(nodesets_dir) if nodesets_dir else None
         self.security = tuple(security)
@@ -150,8 +181,10 @@ class CraneServer:
         self.users = users
         self.application_uri = application_uri
         self.server = None
+        self.sheave_axis = bool(sheave_axis)
         self.units = {'position': 'MTR', 'speed': 'MTS', 'acceleration': 'MSK',
-                      'load_mass': 'KGM', **(units or {})}
+                      'load_mass': 'KGM', 'sheave_position': 'RAD', 'sheave_speed': '2A',
+                      'sheave_acceleration': '2B', **(units or {})}
         self._div = {k: UNITS[c].factor for k, c in self.units.items()}
         self.nodes: dict[str, Any] = {}
         self._paths: dict[Any, str] = {}
@@ -196,6 +229,8 @@ class CraneServer:
                 await srv.import_xml(str(path))
         for uri in (NS_DI, NS_MACHINERY, NS_ROBOTICS, NS_CRANES):
             self.ns[uri] = await srv.register_namespace(uri)
+        # The server's own namespace is index 1, its application URI (OPC UA Part 5, 6.3.1).
+        self.ns[self.application_uri] = await srv.register_namespace(self.application_uri)
         self.server = srv
         if self.nodesets_dir is None:
             await self._subset_types()
@@ -238,7 +273,10 @@ class CraneServer:
         try:
             return await parent.get_child([qn])
         except ua.UaStatusCodeError:
-            base = self._paths.get(parent.nodeid, '')
+            # Under a node a NodeSet type created, its string NodeId is the base: the new
+            # NodeId stays unique whichever axis it is under.
+            ident = parent.nodeid.Identifier
+            base = self._paths.get(parent.nodeid) or (ident if isinstance(ident, str) else '')
             nid = ua.NodeId(f'{base}.{name}' if base else name, self.ns[NS_CRANES])
             node = await make(nid, qn)
             self._paths[node.nodeid] = nid.Identifier
@@ -248,7 +286,14 @@ class CraneServer:
         from asyncua import ua
 
         async def make(nid, qn):
-            return await parent.add_variable(nid, qn, 0.0, ua.VariantType.Double)
+            var = await parent.add_variable(nid, qn, 0.0, ua.VariantType.Double)
+            # A Double of OPC UA's AnalogUnitType (Part 8), as the NodeSets declare these
+            # variables; asyncua creates a BaseDataVariable, so the type is exchanged.
+            await var.delete_reference(ua.NodeId(ua.ObjectIds.BaseDataVariableType),
+                                       ua.ObjectIds.HasTypeDefinition)
+            await var.add_reference(ua.NodeId(ua.ObjectIds.AnalogUnitType),
+                                    ua.ObjectIds.HasTypeDefinition, bidirectional=False)
+            return var
 
         var = await self._child(parent, uri, name, make)
         # No sample yet: OPC UA's 'waiting for initial data', without a SourceTimestamp.
@@ -314,7 +359,29 @@ class CraneServer:
             bparams, NS_CRANES, 'BrakeReleased',
             lambda nid, qn: bparams.add_variable(nid, qn, False, ua.VariantType.Boolean))
         await n['brake_released'].write_value(ua.Variant(False, ua.VariantType.Boolean))
+        await self._motion_profile(axis, _LINEAR)
+        if self.sheave_axis:
+            # Ranges: a 50 m hook travel, +-2 m/s and +-20 m/s^2 at the hook through the
+            # paper's 0.14 m sheave, rounded up (EURange informs; it clips nothing).
+            sheave = await obj(axes, self.application_uri, SHEAVE_AXIS, 'AxisType')
+            sparams = await folder(sheave, NS_DI, 'ParameterSet')
+            n['sheave_axis'] = sheave
+            for key, name, lim in (('sheave_position', 'ActualPosition', 400.0),
+                                   ('sheave_speed', 'ActualSpeed', 15.0),
+                                   ('sheave_acceleration', 'ActualAcceleration', 150.0)):
+                n[key] = await self._analog(sparams, NS_ROBOTICS, name, u[key], -lim / d[key],
+                                            lim / d[key])
+            await self._motion_profile(sheave, _ROTARY_ENDLESS)
         await self._drop_placeholders(crane)
+
+    async def _motion_profile(self, axis, value: int) -> None:
+        """Robotics ``MotionProfile`` (AxisMotionProfileEnumeration) of ``axis``."""
+        from asyncua import ua
+
+        prop = await self._child(
+            axis, NS_ROBOTICS, 'MotionProfile',
+            lambda nid, qn: axis.add_property(nid, qn, value, ua.VariantType.Int32))
+        await prop.write_value(ua.Variant(value, ua.VariantType.Int32))
 
     async def _drop_placeholders(self, node) -> None:
         # Instantiating an official type copies its '<...Identifier>' placeholders; they
@@ -354,6 +421,15 @@ class CraneServer:
         await w(self.nodes['brake_released'].nodeid, ua.DataValue(
             ua.Variant(bool(s.brake_released), ua.VariantType.Boolean), SourceTimestamp=ts,
             ServerTimestamp=now))
+        if self.sheave_axis:
+            for key, value in (('sheave_position', s.sheave_angle_rad),
+                               ('sheave_speed', s.sheave_rate_rad_per_s),
+                               ('sheave_acceleration', s.sheave_acceleration_rad_per_s2)):
+                if value is not None:
+                    await w(self.nodes[key].nodeid, ua.DataValue(
+                        ua.Variant(float(value) / d[key], ua.VariantType.Double),
+                        StatusCode=code, SourceTimestamp=ts if source_timestamp else None,
+                        ServerTimestamp=now))
         self.published += 1
 
 
@@ -362,7 +438,9 @@ def hoist_samples(config, *, sample_hz: float, lead_in_s: float = 0.0,
     """
     The hoist model (``config``: a :class:`~crane_ehs.simulation.ChainConfig`) through its
     scenario, sampled at ``sample_hz``: hook (bottom block) height and speed, acceleration,
-    the load mass hanging on the hook (``m_load - ground force / g``), brake state.
+    the load mass hanging on the hook (``m_load - ground force / g``), brake state, and the
+    bottom-block sheave's angle φ4 and rate. Both accelerations are the change of the sampled
+    speed over the last sample interval (what a drive derives from its speed signal).
 
     ``lead_in_s`` of the crane at rest come first (sim time from ``-lead_in_s``), so a client
     that connects during them sees the scenario from its start. The model runs at the chain's
@@ -382,15 +460,17 @@ def hoist_samples(config, *, sample_hz: float, lead_in_s: float = 0.0,
     s = sim.advance(every * 200, dt)
     n_lead = int(round(lead_in_s * sample_hz))
     for k in range(n_lead):
-        # Up to t = 0 inclusive: the model's first sample is at t = 1 / sample_hz.
-        yield ServerSample((k + 1 - n_lead) / sample_hz, 0.0, 0.0, 0.0, 0.0, False)
+        # Up to t = 0 inclusive: the model's first sample is at t = 1 / sample_hz. The model
+        # starts from rest at zero, so the sheave axis joins the scenario without a step.
+        yield ServerSample((k + 1 - n_lead) / sample_hz, 0.0, 0.0, 0.0, 0.0, False,
+                           0.0, 0.0, 0.0)
     if duration_s is None:
         duration_s = config.duration_s
     # No duration: until the scenario's final idle phase (a scenario repeated forever has
     # none; ChainConfig refuses that without a duration).
     last = None if duration_s else sim.final_phase_index
     t_end = duration_s if duration_s else math.inf
-    prev_v = 0.0
+    prev_v = prev_w = 0.0
     first = True
     while True:
         if not first:
@@ -407,35 +487,110 @@ def hoist_samples(config, *, sample_hz: float, lead_in_s: float = 0.0,
             if ph.load_kg > 0.0:
                 m_load = ph.load_kg  # the load hooked on as this phase started
             v = float(s.joint_velocity[i, bb])
-            acc = (v - prev_v) * sample_hz
-            prev_v = v
+            w = float(s.sheave_velocity_rad_per_s[i])
+            acc, alpha = (v - prev_v) * sample_hz, (w - prev_w) * sample_hz
+            prev_v, prev_w = v, w
             on_hook = max(0.0, m_load - float(s.ground_force_n[i]) / 9.81)
             yield ServerSample(t, float(s.joint_position[i, bb]), v, acc, on_hook,
-                               not ph.brake_engaged)
+                               not ph.brake_engaged, float(s.sheave_angle_rad[i]), w, alpha)
 
 
-def recording_samples(source: str | Path, *, load_mass_kg: float = 0.0) -> Iterator[ServerSample]:
+@dataclasses.dataclass(frozen=True)
+class Recording:
     """
-    Samples of a recording: a bag's ``/crane/joint_states`` joint ``bottom_block`` or a CSV
-    with the ``crane-ehs hoist`` columns ``t_s``, ``bottom_block_position``,
-    ``bottom_block_velocity`` (hook height [m] and speed [m/s]).
+    A recording's hook series and, when it has them, the sheave's, loaded once; iterating
+    gives its :class:`ServerSample` s.
+
+    Attributes
+    ----------
+    t_s, position_m, speed_m_per_s, acceleration_m_per_s2 : ndarray, shape (n,)
+        Sample times [s], hook height [m], speed [m/s] and its time derivative [m/s^2].
+    sheave_angle_rad, sheave_rate_rad_per_s, sheave_acceleration_rad_per_s2 : ndarray or None
+        The bottom-block sheave at the same times (NaN where the recording has no usable
+        value: nothing is served for the sheave at that sample); ``None`` without a sheave.
+    sheave_absent : str
+        Why there is no sheave (empty when there is one).
+    load_mass_kg : float
+        Served as ActualLoad/Mass [kg].
+    """
+
+    t_s: np.ndarray
+    position_m: np.ndarray
+    speed_m_per_s: np.ndarray
+    acceleration_m_per_s2: np.ndarray
+    sheave_angle_rad: np.ndarray | None
+    sheave_rate_rad_per_s: np.ndarray | None
+    sheave_acceleration_rad_per_s2: np.ndarray | None
+    sheave_absent: str
+    load_mass_kg: float
+
+    @property
+    def has_sheave(self) -> bool:
+        """Whether the recording carries the bottom-block sheave (and the axis is served)."""
+        return self.sheave_angle_rad is not None
+
+    def __len__(self) -> int:
+        return int(self.t_s.size)
+
+    def __iter__(self) -> Iterator[ServerSample]:
+        sheave = self.has_sheave
+        for i in range(self.t_s.size):
+            v = float(self.speed_m_per_s[i])
+            extra: tuple = ()
+            if sheave:
+                phi, w, al = (self.sheave_angle_rad[i], self.sheave_rate_rad_per_s[i],
+                              self.sheave_acceleration_rad_per_s2[i])
+                ok = math.isfinite(phi) and math.isfinite(w)
+                extra = ((float(phi), float(w), float(al) if math.isfinite(al) else None)
+                         if ok else (None, None, None))
+            yield ServerSample(float(self.t_s[i]), float(self.position_m[i]), v,
+                               float(self.acceleration_m_per_s2[i]), self.load_mass_kg,
+                               v != 0.0, *extra)
+
+
+def recording_samples(source: str | Path, *, load_mass_kg: float = 0.0) -> Recording:
+    """
+    The samples of a recording: a bag's ``/crane/joint_states`` joints ``bottom_block`` and
+    (if present) ``bottom_block_sheave``, or a CSV with the ``crane-ehs hoist`` columns
+    ``t_s``, ``bottom_block_position``, ``bottom_block_velocity`` (hook height [m] and speed
+    [m/s]) and, if present, ``bottom_block_sheave_position``, ``bottom_block_sheave_velocity``
+    (sheave angle [rad] and rate [rad/s]).
+
+    Raises
+    ------
+    ValueError
+        Unreadable source, no ``bottom_block``, fewer than 2 usable samples.
     """
     from crane_ehs.commands.analyze import load_motion
     from crane_ehs.core.motion import MotionMapping
 
-    m = MotionMapping(kind='joint_state', joint_name='bottom_block',
-                      angle_column='bottom_block_position',
-                      rate_column='bottom_block_velocity')
-    t, x, v = load_motion(source, m)
+    def mapping(joint: str) -> MotionMapping:
+        return MotionMapping(kind='joint_state', joint_name=joint,
+                             angle_column=f'{joint}_position', rate_column=f'{joint}_velocity')
+
+    t, x, v = load_motion(source, mapping('bottom_block'))
+    try:
+        ts, phi, w = load_motion(source, mapping('bottom_block_sheave'))
+        absent = '' if ts.shape == t.shape and np.array_equal(ts, t, equal_nan=True) else (
+            'the sheave samples are not at the bottom block\'s times')
+    except ValueError as exc:
+        absent = str(exc)
     ok = np.isfinite(t) & np.isfinite(x) & np.isfinite(v)
-    t, x, v = t[ok], x[ok], v[ok]
-    if t.size < 2:
+    if ok.sum() < 2:
         msg = f'{source}: fewer than 2 usable samples of bottom_block'
         raise ValueError(msg)
-    a = np.gradient(v, t)
-    for i in range(t.size):
-        yield ServerSample(float(t[i]), float(x[i]), float(v[i]), float(a[i]), load_mass_kg,
-                           bool(v[i] != 0.0))
+    t, x, v = t[ok], x[ok], v[ok]
+    sheave: tuple = (None, None, None)
+    if not absent:
+        phi, w = phi[ok], w[ok]
+        good = np.isfinite(phi) & np.isfinite(w)
+        if good.sum() < 2:
+            absent = 'fewer than 2 usable samples of bottom_block_sheave'
+        else:
+            al = np.full(t.size, np.nan)
+            al[good] = np.gradient(w[good], t[good])
+            sheave = (phi, w, al)
+    return Recording(t, x, v, np.gradient(v, t), *sheave, absent, float(load_mass_kg))
 
 
 async def serve(server: CraneServer, samples: Iterator[ServerSample], *, rate: float = 1.0,
