@@ -572,7 +572,7 @@ def recording_samples(source: str | Path, *, load_mass_kg: float = 0.0) -> Recor
     try:
         ts, phi, w = load_motion(source, mapping('bottom_block_sheave'))
         absent = '' if ts.shape == t.shape and np.array_equal(ts, t, equal_nan=True) else (
-            'the sheave samples are not at the bottom block\'s times')
+            'the sheave samples are not at the times of the bottom block')
     except ValueError as exc:
         absent = str(exc)
     ok = np.isfinite(t) & np.isfinite(x) & np.isfinite(v)
