@@ -16,10 +16,16 @@ What governs the difference (docs/opcua.md, "Comparing with the offline chain"):
   harvest by up to 2 % (single-run standard deviation 0.6-1.1 %). One run against one run
   therefore compares two draws; the references here are ensemble means over such offsets.
 
-So the 2 % / 5 % limits apply to the comparison where sampling (and the live run's own chaos
-draw) is the only difference: the live chain against the offline chain driven by the same
-quantity, the model's hook speed at 1 kHz through the same mapping. Against the offline chain on
-the model's sheave angle the reeving difference adds to that; it is bounded separately.
+Two live paths are tested, each against the offline chain driven by the same quantity, within
+2 % at 100 Hz and 5 % at 20 Hz, so that sampling and the live run's own chaos draw are the
+only differences:
+
+- the bottom-block sheave axis (a sheave encoder; angle and rate, kind joint_state) against the
+  offline chain on the model's sheave angle phi4 -- the offline chain crane-ehs simulate
+  --offline runs. No reeving term: this is the end-to-end criterion.
+- the hoisting axis's ActualSpeed (the standard OPC 40020 path, kind hook_speed) against the
+  offline chain on the model's hook speed at 1 kHz through the same mapping. Against the
+  offline chain on phi4 the reeving difference adds to that; it is bounded separately.
 """
 
 import math

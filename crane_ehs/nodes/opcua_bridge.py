@@ -5,8 +5,10 @@ Subscribes (OPC UA)
 -------------------
 The hoisting axis' ``ParameterSet/ActualPosition`` and/or ``ActualSpeed`` (which, follows
 from ``kind``) and ``ActualLoad/Mass``, found by ``axis_path``, by NodeIds, or by browsing
-for the hoist motion device. EngineeringUnits are converted to SI; ``kind``, ``scale`` and
-``offset`` map the values to the bottom sheave exactly as ``crane-ehs analyze`` does.
+for the hoist motion device (its CraneAxisType axis). ``axis_path`` may name any Robotics
+AxisType axis instead, such as a sheave encoder's (``kind`` angle or joint_state).
+EngineeringUnits are converted to SI; ``kind``, ``scale`` and ``offset`` map the values to
+the bottom sheave exactly as ``crane-ehs analyze`` does.
 
 Publishes
 ---------
