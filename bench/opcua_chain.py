@@ -10,9 +10,11 @@ operating cycle.
 bistable beam is chaotic and one run is one draw. Printed: every run's ratio to the offline
 ensemble mean of the same quantity (the model's sheave angle phi4, or its hook speed through
 the same mapping; the offline chain at 1 kHz over 32 offsets), their mean and spread, and
-the load average.
+the load average. First, offline, what the sampling and the live time base alone do.
+For kind hook_speed the bridge's offset is on the speed (1e-9 m/s): as small a perturbation.
 
     .venv/bin/python bench/opcua_chain.py [--runs 5] [--rates 100,20] [--axes sheave,hook]
+                                          [--offline-only]
 """
 
 import argparse
@@ -68,6 +70,32 @@ def offline_means(n=32):
     return out
 
 
+def offline_sampled(ref, n=32):
+    """
+    The live stream's inputs offline: the model's sheave sampled at 100 / 20 Hz after the
+    lead-in at rest, through the harvester (which interpolates between samples as ehs_node
+    does), with the times as given (t from -LEAD_IN_S) or as ehs_node gets them (float
+    seconds since 1970 at the test's epoch, resolving 0.24 us). Ratios to ref['sheave'].
+    """
+    cfg = ChainConfig.load(duration_s=DURATION_S)
+    sim = HoistSimulator(cfg.hoist, cfg.scenario)
+    s = sim.advance(int(round(DURATION_S * 1000)), 1e-3)
+    offs = np.random.default_rng(20230101).normal(0.0, 1e-9, n)
+    for hz in (100.0, 20.0):
+        i = np.arange(int(1000 / hz) - 1, s.t_s.size, int(1000 / hz))
+        lead = np.arange(-int(LEAD_IN_S * hz) + 1, 1) / hz
+        t = np.concatenate([lead, s.t_s[i]])
+        a = np.concatenate([0.0 * lead, s.sheave_angle_rad[i]])
+        r = np.concatenate([0.0 * lead, s.sheave_velocity_rad_per_s[i]])
+        for label, base in (('sim-time stamps', 0.0), ('epoch stamps', 1.7e9)):
+            e = np.array([harvest_trajectory(base + t, a + d, r, params=cfg.ehs)['energy_j'][-1]
+                          for d in offs]) / ref['sheave'][0]
+            e0 = harvest_trajectory(base + t, a, r, params=cfg.ehs)['energy_j'][-1]
+            print(f'offline, sheave sampled at {hz:g} Hz, {label}: ensemble mean '
+                  f'{e.mean():.4f}, single-run sd {e.std(ddof=1):.4f}; offset 0: '
+                  f"{e0 / ref['sheave'][0]:.4f}")
+
+
 def live_energy(axis, sample_hz, offset_rad):
     """Harvested energy [J] of one live run."""
     params = ({'axis_path': SHEAVE_PATH, 'kind': 'joint_state'} if axis == 'sheave'
@@ -105,11 +133,18 @@ def main():
     ap.add_argument('--rates', default='100,20', help='sampling rates [Hz] (default 100,20)')
     ap.add_argument('--axes', default='sheave,hook',
                     help="'sheave' (the sheave axis), 'hook' (hook speed); default both")
+    ap.add_argument('--offline-only', action='store_true',
+                    help='only the offline references and the sampled-input decomposition')
     args = ap.parse_args()
     print(f'load average before: {_load()}')
     ref = offline_means()
     for name, (mean, sd) in ref.items():
         print(f'offline {name}: ensemble mean {mean * 1e3:.5f} mJ, single-run sd {100 * sd:.2f} %')
+    print(f"offline hook / sheave ensemble means (the reeving mapping): "
+          f"{ref['hook'][0] / ref['sheave'][0]:.4f}")
+    offline_sampled(ref)
+    if args.offline_only:
+        return 0
     # Run 0 has offset 0 (what test/test_opcua_chain.py runs), then the drawn offsets.
     offs = np.concatenate([[0.0], np.random.default_rng(7).normal(0.0, 1e-9, args.runs - 1)])
     for axis in args.axes.split(','):
