@@ -179,14 +179,16 @@ def _collect(got, n, timeout_s=20.0):
             np.array([(a, r) for _, a, r in got]))
 
 
-@pytest.mark.parametrize('units', [{}, {'sheave_position': 'DD', 'sheave_speed': 'RPM'}],
-                         ids=['rad', 'degrees-rpm'])
-def test_bridge_reads_the_sheave_axis_in_si(loop, units):
+@pytest.mark.parametrize('kind, units', [
+    ('joint_state', {}), ('joint_state', {'sheave_position': 'DD', 'sheave_speed': 'RPM'}),
+    ('angle', {}), ('angle', {'sheave_position': 'DD'})],
+    ids=['joint_state-rad', 'joint_state-degrees-rpm', 'angle-rad', 'angle-degrees'])
+def test_bridge_reads_the_sheave_axis_in_si(loop, kind, units):
     srv = CraneServer(port=free_port(), units=units)
     loop.call(srv.start())
     got = []
-    c = BridgeClient(BridgeParams(endpoint=srv.endpoint, axis_path=SHEAVE_PATH,
-                                  kind='joint_state'), lambda t, a, r: got.append((t, a, r)))
+    c = BridgeClient(BridgeParams(endpoint=srv.endpoint, axis_path=SHEAVE_PATH, kind=kind),
+                     lambda t, a, r: got.append((t, a, r)))
     c.start()
     try:
         assert c.variables.units['position'].code == units.get('sheave_position', 'RAD')
@@ -194,17 +196,27 @@ def test_bridge_reads_the_sheave_axis_in_si(loop, units):
         t = 0.01 * np.arange(1, 41)
         phi = 30.0 * np.sin(0.7 * t) + 0.25 * t      # a continuous angle, several turns
         w = np.gradient(phi, t)
+        # kind angle must not read ActualSpeed: it is served as something else then.
+        served_w = -3.0 * w if kind == 'angle' else w
         for k in range(t.size):
             # The hook at rest: only the sheave axis carries the motion.
             loop.call(srv.publish(ServerSample(float(t[k]), 0.0, 0.0, 0.0, 0.0, True,
-                                               float(phi[k]), float(w[k]), 0.0),
+                                               float(phi[k]), float(served_w[k]), 0.0),
                                   epoch_s=epoch))
-        stamps, arr = _collect(got, t.size)
-        assert arr.shape[0] == t.size
+        if kind == 'angle':
+            # The rate is numpy's central difference of the angle (one-sided at the start),
+            # so each sample comes one sample late: the last is held back.
+            n = t.size - 1
+        else:
+            n = t.size
+        stamps, arr = _collect(got, n)
+        time.sleep(0.2)
+        assert len(got) == n
         # Stamps: the SourceTimestamps; values: what was served, back in rad and rad/s.
-        np.testing.assert_allclose((stamps - int(epoch) * 10**9) * 1e-9, t, atol=1e-6)
-        np.testing.assert_allclose(arr[:, 0], phi, rtol=1e-12, atol=1e-12)
-        np.testing.assert_allclose(arr[:, 1], w, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose((stamps - int(epoch) * 10**9) * 1e-9, t[:n], atol=1e-6)
+        np.testing.assert_allclose(arr[:, 0], phi[:n], rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(arr[:, 1], w[:n], rtol=1e-9 if kind == 'angle' else 1e-12,
+                                   atol=1e-12)
         assert c.counts()['rejected_unpaired'] == 0
     finally:
         c.stop()
