@@ -106,6 +106,10 @@ def main():
           f'{args.designs * n * 8 / 1e9:.1f} GB per float64 array')
     k = args.loop_designs
     dt = float(duty.t_s[1] - duty.t_s[0])
+    # Compile / load the loop's kernels outside its timing too.
+    _u, _p, e = HarvesterStream(ehs[0]).push_block(duty.t_s[:2000], duty.angle_rad[:2000],
+                                                   duty.rate_rad_per_s[:2000])
+    SensorNodeBudget(nodes[0]).step_block(dt, np.diff(e) / dt)
     wall0, cpu0 = time.perf_counter(), time.process_time()
     for i in range(k):
         h = HarvesterStream(ehs[i])
