@@ -35,3 +35,39 @@ def test_a_runtime_error_while_running_is_not_swallowed():
     with pytest.raises(RuntimeError, match='real failure'):
         run_node(_Probe, ['--ros-args'], spin=_fail)
     assert not rclpy.ok()  # still cleaned up
+
+
+def _busy_python_until_shutdown(node):
+    # Ctrl-C while the main thread runs Python (here: building rclpy Tasks, where a
+    # KeyboardInterrupt half-way through __init__ leaves an object whose __del__ prints a
+    # traceback at exit). The context must shut down, and no KeyboardInterrupt reach this code.
+    import os
+    import signal
+    import time
+
+    from rclpy.task import Task
+
+    os.kill(os.getpid(), signal.SIGINT)
+    deadline = time.monotonic() + 10.0
+    while node.context.ok() and time.monotonic() < deadline:
+        Task(lambda: None)
+    node.interrupted_in_python = False
+    assert not node.context.ok(), 'Ctrl-C did not shut the context down'
+
+
+def test_ctrl_c_shuts_down_without_raising_in_python_code():
+    import signal
+
+    made = []
+
+    class Probe(_Probe):
+        def __init__(self, node_name: str = 'main_probe_sigint', **kwargs):
+            super().__init__(node_name, **kwargs)
+            self.interrupted_in_python = True
+            made.append(self)
+
+    assert run_node(Probe, ['--ros-args'], spin=_busy_python_until_shutdown) == 0
+    assert made and made[0].interrupted_in_python is False   # the loop ran to its end
+    assert not rclpy.ok()
+    # Python's own Ctrl-C behaviour is back once the node is done.
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import inspect
 import os
+import signal
 import sys
 import time
 from typing import Any, Callable
@@ -15,6 +16,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import uninstall_signal_handlers
 
 from crane_ehs import conversions
 from crane_ehs.nodes._params import ConfigError, check_param_files
@@ -140,6 +142,11 @@ class DiagnosticsTimer:
         self.published += 1
 
 
+def _interrupt_unless(rclpy_up: bool) -> None:
+    if not rclpy_up:
+        raise KeyboardInterrupt
+
+
 def run_node(factory: Callable[..., Node], args: list[str] | None = None, *,
              spin: Callable[[Node], None] | None = None) -> int:
     """
@@ -161,7 +168,18 @@ def run_node(factory: Callable[..., Node], args: list[str] | None = None, *,
     except ConfigError as exc:
         print(f'[FATAL] {exc}', file=sys.stderr)
         return 2
+    # Ctrl-C: rclpy's signal handler shuts the context down, which ends the spin below
+    # (ExternalShutdownException). It then calls the handler it replaced; Python's default
+    # would also raise KeyboardInterrupt wherever the main thread is, even half-way through
+    # building an rclpy Task, whose __del__ then prints a traceback at exit. So the handler
+    # rclpy chains to raises only while rclpy is not up yet.
+    # (rclpy's handler stays installed after a try_shutdown: taken off first, it is put back
+    # by init on top of this one, so that it chains to it.)
+    up = [False]
+    uninstall_signal_handlers()
+    signal.signal(signal.SIGINT, lambda *_: _interrupt_unless(up[0]))
     rclpy.init(args=args)
+    up[0] = True
     try:
         node = factory()
         (spin or rclpy.spin)(node)
@@ -170,10 +188,11 @@ def run_node(factory: Callable[..., Node], args: list[str] | None = None, *,
         status = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except RuntimeError:
+    except Exception:
         # Ctrl-C shuts the context down from rclpy's signal handler; a subscription being
-        # taken at that instant fails inside rclpy ("Unable to convert call argument").
-        # That is the shutdown, not an error of the node; while the context is up it is one.
+        # taken (or a node being built) at that instant fails inside rclpy ("Unable to
+        # convert call argument", an invalid context). That is the shutdown, not an error of
+        # the node; while the context is up it is one.
         if rclpy.ok():
             raise
     finally:
@@ -183,4 +202,6 @@ def run_node(factory: Callable[..., Node], args: list[str] | None = None, *,
                 finish()
             node.destroy_node()
         rclpy.try_shutdown()
+        uninstall_signal_handlers()
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     return status
