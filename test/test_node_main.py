@@ -71,3 +71,36 @@ def test_ctrl_c_shuts_down_without_raising_in_python_code():
     assert not rclpy.ok()
     # Python's own Ctrl-C behaviour is back once the node is done.
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_a_second_ctrl_c_breaks_off_a_long_finish():
+    import os
+    import signal
+    import time
+
+    state = {}
+
+    class Slow(_Probe):
+        def __init__(self, node_name: str = 'main_probe_finish', **kwargs):
+            super().__init__(node_name, **kwargs)
+
+        def finish(self):
+            # The first Ctrl-C ended the spin; a second one must not be swallowed.
+            state['finish_started'] = True
+            os.kill(os.getpid(), signal.SIGINT)
+            deadline = time.monotonic() + 5.0
+            while time.monotonic() < deadline:
+                pass
+            state['finish_completed'] = True   # not reached when the interrupt lands
+
+    def spin(node):
+        os.kill(os.getpid(), signal.SIGINT)
+        deadline = time.monotonic() + 10.0
+        while node.context.ok() and time.monotonic() < deadline:
+            time.sleep(0.01)
+
+    with pytest.raises(KeyboardInterrupt):
+        run_node(Slow, ['--ros-args'], spin=spin)
+    assert state.get('finish_started') and not state.get('finish_completed')
+    assert not rclpy.ok()
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

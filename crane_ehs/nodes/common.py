@@ -142,8 +142,24 @@ class DiagnosticsTimer:
         self.published += 1
 
 
-def _interrupt_unless(rclpy_up: bool) -> None:
-    if not rclpy_up:
+class _SigintAfterRclpy:
+    """
+    The SIGINT handler rclpy's own chains to (module-level so that it can be tested).
+
+    Before rclpy is up: KeyboardInterrupt, as Python's default. Once it is up, the first
+    Ctrl-C is rclpy's alone (it shuts the context down, which ends the spin); a further one
+    breaks off whatever is still running (a long ``finish()``), as Python's default would.
+    """
+
+    def __init__(self) -> None:
+        self.up = False
+        self.presses = 0
+
+    def __call__(self, *_: Any) -> None:
+        if self.up:
+            self.presses += 1
+            if self.presses == 1:
+                return
         raise KeyboardInterrupt
 
 
@@ -172,14 +188,18 @@ def run_node(factory: Callable[..., Node], args: list[str] | None = None, *,
     # (ExternalShutdownException). It then calls the handler it replaced; Python's default
     # would also raise KeyboardInterrupt wherever the main thread is, even half-way through
     # building an rclpy Task, whose __del__ then prints a traceback at exit. So the handler
-    # rclpy chains to raises only while rclpy is not up yet.
+    # rclpy chains to lets the first Ctrl-C after init pass (_SigintAfterRclpy).
     # (rclpy's handler stays installed after a try_shutdown: taken off first, it is put back
     # by init on top of this one, so that it chains to it.)
-    up = [False]
+    sigint = _SigintAfterRclpy()
     uninstall_signal_handlers()
-    signal.signal(signal.SIGINT, lambda *_: _interrupt_unless(up[0]))
-    rclpy.init(args=args)
-    up[0] = True
+    signal.signal(signal.SIGINT, sigint)
+    try:
+        rclpy.init(args=args)
+    except BaseException:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        raise
+    sigint.up = True
     try:
         node = factory()
         (spin or rclpy.spin)(node)
@@ -196,12 +216,16 @@ def run_node(factory: Callable[..., Node], args: list[str] | None = None, *,
         if rclpy.ok():
             raise
     finally:
-        if node is not None:
-            finish = getattr(node, 'finish', None)
-            if finish is not None:
-                finish()
-            node.destroy_node()
-        rclpy.try_shutdown()
-        uninstall_signal_handlers()
-        signal.signal(signal.SIGINT, signal.default_int_handler)
+        try:
+            if node is not None:
+                finish = getattr(node, 'finish', None)
+                try:
+                    if finish is not None:
+                        finish()
+                finally:
+                    node.destroy_node()
+        finally:
+            rclpy.try_shutdown()
+            uninstall_signal_handlers()
+            signal.signal(signal.SIGINT, signal.default_int_handler)
     return status
