@@ -347,4 +347,10 @@ def test_add_topics_rejects_a_bad_entry_and_keeps_the_earlier_ones(tmp_path):
         w.add_topics([('/ok', 'std_msgs/msg/String'), ('bad name', 'std_msgs/msg/String')])
     assert w.topics == {'/ok': 'std_msgs/msg/String'}
     assert 'name: /ok' in (tmp_path / 'bag' / 'metadata.yaml').read_text()
+    # One entry instead of a list of them, or a malformed entry: named in the error.
+    for bad in (('/x', 'std_msgs/msg/String'), [('/x',)],
+                [('/x', 'std_msgs/msg/String', None, 1)]):
+        with pytest.raises(ValueError, match='expected \\(topic, type'):
+            w.add_topics(bad)
+    assert w.topics == {'/ok': 'std_msgs/msg/String'}
     w.close()

@@ -259,3 +259,33 @@ def test_no_energy_is_created_and_ropes_never_push(load_kg, reading, law):
         if key.startswith('dissipated_'):
             assert value >= -1e-9, key
     assert abs(led['residual_j']) < 1e-6 * led['motor_work_j']
+
+
+def test_kernel_equals_plain_rk4_steps_bit_for_bit():
+    """
+    advance_kernel reuses the derivative it writes out at the end of a sample interval as the
+    next interval's first RK4 stage. That is the same call on the same time and state, so the
+    result must equal plain rk4_step sub-steps with the subnormal flush, bit for bit.
+    """
+    sim = HoistSimulator(HoistParams())           # default model: sheave friction included
+    dt, n = 1e-3, 1500                            # the operating cycle's start: lift-off
+    n_sub = sim.substeps(dt)
+    x0, p, ctrl = sim._x.copy(), sim._p, sim._ctrl
+    out_x, out_dx = np.empty((n, hk.N_STATE)), np.empty((n, hk.N_STATE))
+    out_aux = np.empty((n, hk.N_AUX))
+    x = x0.copy()
+    k, status = hk.advance_kernel(x, 0.0, p, ctrl, n, dt, n_sub, 0, 0.0, out_x, out_dx,
+                                  out_aux)
+    assert (k, status) == (n, hk.ST_OK)
+    ref = x0.copy()
+    k1, k2, k3, k4, xt = (np.empty(hk.N_STATE) for _ in range(5))
+    aux, dref = np.empty(hk.N_AUX), np.empty(hk.N_STATE)
+    h = dt / n_sub
+    for i in range(n):
+        for j in range(n_sub):
+            hk.rk4_step(i * dt + j * h, ref, h, p, ctrl, k1, k2, k3, k4, xt, aux)
+        ref[(ref != 0.0) & (np.abs(ref) < hk.TINY)] = 0.0
+        hk.rhs((i + 1) * dt, ref, p, ctrl, dref, aux)
+        np.testing.assert_array_equal(out_x[i], ref)
+        np.testing.assert_array_equal(out_dx[i], dref)
+    assert np.abs(out_x[:, hk.I_VEL + hk.J_SHEAVE]).max() > 0.1   # the sheave really turned

@@ -251,3 +251,20 @@ def test_scenario_duty_takes_the_scenario_model_overrides_as_the_chain_does(tmp_
     # ... and the friction really changes the free-running sheave.
     n = min(d_plain.t_s.size, d_paper.t_s.size)
     assert not np.allclose(d_plain.rate_rad_per_s[:n], d_paper.rate_rad_per_s[:n])
+
+
+@pytest.mark.timeout(120)
+def test_a_design_does_not_depend_on_the_designs_beside_it():
+    # A chaotic design amplifies any change of rounding: its energy is the same alone, beside
+    # a design that needs the scalar interval on every sample (i_wh = 400: 0.6 rad of crank a
+    # sample), and in a full group of GROUP designs.
+    t, a, w = _sheave(300.0)
+    x = EhsParams(l_e_m=0.0464)
+    scalar = EhsParams(l_e_m=0.15, i_wh=400.0)
+    duty = _duty(t, a, w)
+    alone = harvest_designs(duty, [x], trace_step_s=10.0)['energy_j'][0]
+    for designs, k in (([x, scalar], 0), ([scalar, x], 1),
+                       ([x, scalar] + [EhsParams(l_e_m=0.15)] * (GROUP - 2), 0)):
+        assert harvest_designs(duty, designs, trace_step_s=10.0)['energy_j'][k] == alone
+    # ... and it is chaotic: another rounding (the scalar stream) gives another energy.
+    assert HarvesterStream(x).push_block(t, a, w)[2][-1] != alone

@@ -10,8 +10,9 @@ each) on one duty in one compiled call, threaded over designs (:func:`run_design
    crank-crosshead base acceleration, RK4 sub-steps) over the shared samples
    ``(t, phi4, phi4')``. A thread advances a group of :data:`GROUP` designs sample by
    sample, in SIMD lanes (:func:`~crane_ehs.core.ehs_kernels.lanes_interval`, the one-sub-step
-   path without per-lane branches; a sample on which any design of the group needs
-   sub-steps takes the scalar interval for each). Per design it keeps the energy at the
+   path without per-lane branches); a design that needs sub-steps or a large crank rotation
+   on a sample takes the scalar interval there, so its result does not depend on the designs
+   beside it. Per design it keeps the energy at the
    window edges, peak ``|u|`` and peak ``|x|``; never per-sample states, so memory is
    ``N x trace points``, not ``N x samples``;
 2. per window of ``budget_step_s``, the sensor-node budget kernel of
@@ -252,10 +253,10 @@ def _run_group(coef, d0, d1, t, a, r, resync, edges, every, do_budget, st, pa, e
     k_n = d1 - d0
     ccs = [_row(coef, d0 + j) for j in range(k_n)]
     cf = np.ascontiguousarray(coef[d0:d1].T)
-    lim = np.empty(3)
-    lim[0] = cf[_hk.C_INV_MAX_SUB].max()
-    lim[1] = cf[_hk.C_STEPS_PER_RAD].max()
-    lim[2] = np.abs(cf[_hk.C_IWH]).max()
+    # lanes_fit's bounds: the group's largest coefficients.
+    g_ims = cf[_hk.C_INV_MAX_SUB].max()
+    g_spr = cf[_hk.C_STEPS_PER_RAD].max()
+    g_iwh = np.abs(cf[_hk.C_IWH]).max()
     nx = np.zeros(k_n)
     nv = np.zeros(k_n)
     nu = np.zeros(k_n)
@@ -313,16 +314,19 @@ def _run_group(coef, d0, d1, t, a, r, resync, edges, every, do_budget, st, pa, e
                     status[j] = stt
                     where[j] = i
         else:
-            # All designs of the group on the one-sub-step path in SIMD lanes, unless one
-            # of them may need more: then each takes the scalar interval.
-            fast = _hk.lanes_fit(lim, t0, a0, r0, t1, a1, r1)
-            if fast:
-                _hk.lanes_interval(cf, k_n, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs,
-                                   nx, nv, nu, ne, ncb, nsb)
+            # All designs of the group on the one-sub-step path in SIMD lanes; one that
+            # needs more on this sample (sub-steps, a large crank rotation) takes the scalar
+            # interval instead. Which path a design takes depends on its own coefficients
+            # only: the group's largest decide, in one test, that every lane fits.
+            all_fit = _hk.lanes_fit(g_ims, g_spr, g_iwh, t0, a0, r0, t1, a1, r1)
+            _hk.lanes_interval(cf, k_n, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs,
+                               nx, nv, nu, ne, ncb, nsb)
             for j in range(k_n):
                 if status[j] != 0:
                     continue
-                if not fast:
+                if not (all_fit or _hk.lanes_fit(
+                        ccs[j][_hk.C_INV_MAX_SUB], ccs[j][_hk.C_STEPS_PER_RAD],
+                        abs(ccs[j][_hk.C_IWH]), t0, a0, r0, t1, a1, r1)):
                     stt, x, v, u, e, cb, sb, c = _hk._interval(
                         ccs[j], t0, a0, r0, xs[j], vs[j], us[j], es[j], cbs[j], sbs[j],
                         cnt[j], t1, a1, r1)

@@ -545,18 +545,19 @@ class BagWriter:
         """
         Declare several topics at once: ``(topic, msg_type[, offered_qos_profiles])`` each.
 
-        The same as :meth:`add_topic` for each in turn, with ``metadata.yaml`` rewritten once
-        at the end instead of after every topic. An invalid entry raises before any later
-        one is declared; the earlier ones stay declared and are written to ``metadata.yaml``.
+        The same as :meth:`add_topic` for each in turn (with the installed type's hash), with
+        ``metadata.yaml`` rewritten once at the end instead of after every topic. An invalid
+        entry raises before any later one is declared; the earlier ones stay declared and are
+        written to ``metadata.yaml``.
         """
         self._check_open()
         added = False
         try:
             for entry in topics:
-                topic, msg_type, *qos = entry
-                if len(qos) > 1:
+                if isinstance(entry, (str, bytes)) or len(entry) not in (2, 3):
                     msg = f'topic entry {entry!r}: expected (topic, type[, qos profiles])'
                     raise ValueError(msg)
+                topic, msg_type, *qos = entry
                 added |= self._register_topic(topic, msg_type, qos[0] if qos else None, None)
         finally:
             if added:

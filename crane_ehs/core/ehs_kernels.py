@@ -396,20 +396,25 @@ def lanes_interval(cf, n_lanes, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs
 
 
 @numba.njit(cache=True, inline='always', fastmath=_FM)
-def lanes_fit(lim, t0, a0, r0, t1, a1, r1):
+def lanes_fit(inv_max_sub, steps_per_rad, abs_iwh, t0, a0, r0, t1, a1, r1):
     """
-    Whether every lane can take :func:`lanes_interval` for these samples: one sub-step and
-    rotations within the series' range. ``lim`` holds the lanes' largest
-    ``C_INV_MAX_SUB``, ``C_STEPS_PER_RAD`` and ``|C_IWH|``; products
-    round monotonically, so no lane exceeds a bound its largest coefficient meets. (Kept out
-    of :func:`lanes_interval`: a branch there stops its loop from vectorizing.)
+    Whether a lane can take :func:`lanes_interval` for these samples: one sub-step and
+    rotations within the series' range, as :func:`_interval` decides it.
+
+    ``inv_max_sub``, ``steps_per_rad``, ``abs_iwh``: ``C_INV_MAX_SUB``, ``C_STEPS_PER_RAD``
+    and ``|C_IWH|`` of one design, or the largest of each over a group: products round
+    monotonically, so no lane exceeds a bound its largest coefficient meets, and one test
+    per sample covers the group. (Kept
+    out of :func:`lanes_interval`: a branch there stops its loop from vectorizing.)
     """
     h = t1 - t0
     da = a1 - a0
     span = max(abs(da), abs(r0) * h, abs(r1) * h)
-    offm = 0.125 * (r0 * h - r1 * h) + 0.5 * da
-    return not (h * lim[0] > 1.000001 or span * lim[1] > 1.000001
-                or lim[2] * abs(offm) > 0.5 or lim[2] * abs(da) > 0.5)
+    r0h = r0 * h
+    r1h = r1 * h
+    offm = 0.125 * (r0h - r1h) + 0.5 * da
+    return not (h * inv_max_sub > 1.000001 or span * steps_per_rad > 1.000001
+                or abs_iwh * abs(offm) > 0.5 or abs_iwh * abs(da) > 0.5)
 
 
 @numba.njit(cache=True, inline='always')
