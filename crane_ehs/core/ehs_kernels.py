@@ -80,24 +80,29 @@ MAX_SUBSTEPS = 10_000_000
 
 
 @numba.njit(cache=True, inline='always', fastmath=_FM)
-def _accel(c, x, v, u, qdd):
-    """Beam acceleration x'' [m/s^2] (x3, x5 as products: docs/model.md item 12)."""
+def _accel(lin, k3, k5, c2h, sigma, x, v, u, qdd):
+    """
+    Beam acceleration x'' [m/s^2] (x3, x5 as products: docs/model.md item 12), from the
+    coefficients ``C_LIN`` (omega_0^2 + c_h1/m_h: the beam and magnet linear terms in one
+    product), ``C_K3``, ``C_K5``, ``C_2H`` and ``C_SIGMA``.
+    """
     x2 = x * x
-    # c[C_LIN] = omega_0^2 + c_h1/m_h: the beam and magnet linear terms in one product.
-    restoring = x * (c[C_LIN] + x2 * (c[C_K3] + c[C_K5] * x2))
-    return -c[C_2H] * v - restoring - c[C_SIGMA] * u - qdd
+    restoring = x * (lin + x2 * (k3 + k5 * x2))
+    return -c2h * v - restoring - sigma * u - qdd
 
 
 @numba.njit(cache=True, inline='always')
-def _small_sincos(d):
-    """(cos d, sin d) by Taylor series; full double precision for |d| <= 0.5 rad."""
-    d2 = d * d
-    if abs(d) <= 0.1:
-        # Truncation error < d^10/10! < 3e-17 here.
-        c = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320))))
-        s = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
-            1.0 / 362880)))))
-        return c, s
+def _series_short(d, d2):
+    """(cos d, sin d) by Taylor series to d^9; error < d^10/10! < 3e-17 for |d| <= 0.1."""
+    c = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320))))
+    s = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
+        1.0 / 362880)))))
+    return c, s
+
+
+@numba.njit(cache=True, inline='always')
+def _series_long(d, d2):
+    """(cos d, sin d) by Taylor series to d^15: full double precision for |d| <= 0.5."""
     c = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (
         1.0 / 40320 + d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600 + d2 * (
             -1.0 / 87178291200.0)))))))
@@ -105,6 +110,15 @@ def _small_sincos(d):
         1.0 / 362880 + d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800.0 + d2 * (
             -1.0 / 1307674368000.0))))))))
     return c, s
+
+
+@numba.njit(cache=True, inline='always')
+def _small_sincos(d):
+    """(cos d, sin d) by Taylor series; full double precision for |d| <= 0.5 rad."""
+    d2 = d * d
+    if abs(d) <= 0.1:
+        return _series_short(d, d2)
+    return _series_long(d, d2)
 
 
 @numba.njit(cache=True, inline='always')
@@ -126,6 +140,26 @@ def _hermite(r0h, da, r1h, inv_h, s):
 
 
 @numba.njit(cache=True, inline='always')
+def _hermite_terms(h, da, r0, r1):
+    """
+    The cubic Hermite sheave angle over one interval of ``h`` [s] with angle change ``da``
+    [rad] and end rates ``r0``, ``r1`` [rad/s], as one sub-step needs it: ``(r0 h, r1 h,
+    1/h, phi4''(0), phi4(1/2) - a0, phi4'(1/2), phi4''(1/2), phi4''(1))`` (:func:`_hermite`
+    at s = 0, 1/2 and 1, written out).
+    """
+    r0h = r0 * h
+    r1h = r1 * h
+    inv_h = 1.0 / h
+    inv_h2 = inv_h * inv_h
+    acc0 = (6.0 * da - 4.0 * r0h - 2.0 * r1h) * inv_h2
+    offm = 0.125 * (r0h - r1h) + 0.5 * da
+    wm = (1.5 * da - 0.25 * (r0h + r1h)) * inv_h
+    accm = (r1h - r0h) * inv_h2
+    acce = (2.0 * r0h + 4.0 * r1h - 6.0 * da) * inv_h2
+    return r0h, r1h, inv_h, acc0, offm, wm, accm, acce
+
+
+@numba.njit(cache=True, inline='always')
 def _qdd(c, cp, sp, w4, a4):
     """
     Crank-crosshead base acceleration q_e'' [m/s^2] from cos/sin of phi5 and phi4', phi4''.
@@ -133,13 +167,23 @@ def _qdd(c, cp, sp, w4, a4):
     From Eq. 12 by the chain rule, phi5 = i_wh phi4:
     q_e'' = R5 [(cos phi5 + rho cos 2 phi5) phi5'^2 + (sin phi5 + rho/2 sin 2 phi5) phi5''].
     """
-    iwh = c[C_IWH]
+    return _qdd_of(c[C_IWH], c[C_RHO], c[C_R5], cp, sp, w4, a4)
+
+
+@numba.njit(cache=True, inline='always')
+def _qdd_of(iwh, rho, r5, cp, sp, w4, a4):
+    """:func:`_qdd` from the coefficients ``C_IWH``, ``C_RHO`` and ``C_R5``."""
     w5 = iwh * w4
     a5 = iwh * a4
-    rho = c[C_RHO]
     c2 = 2.0 * cp * cp - 1.0
     s2p = 2.0 * sp * cp
-    return c[C_R5] * ((cp + rho * c2) * w5 * w5 + (sp + 0.5 * rho * s2p) * a5)
+    return r5 * ((cp + rho * c2) * w5 * w5 + (sp + 0.5 * rho * s2p) * a5)
+
+
+@numba.njit(cache=True, inline='always')
+def _turn(cb, sb, cd, sd):
+    """cos/sin of an angle turned by d, from its cos/sin ``cb, sb`` and cos/sin d."""
+    return cb * cd - sb * sd, sb * cd + cb * sd
 
 
 @numba.njit(cache=True, inline='always')
@@ -148,7 +192,7 @@ def _rotate(c, cb, sb, a0, offb, off):
     d = c[C_IWH] * (off - offb)
     if abs(d) <= 0.5:
         cd, sd = _small_sincos(d)
-        return cb * cd - sb * sd, sb * cd + cb * sd
+        return _turn(cb, sb, cd, sd)
     p5 = c[C_IWH] * (a0 + off)
     return math.cos(p5), math.sin(p5)
 
@@ -156,32 +200,39 @@ def _rotate(c, cb, sb, a0, offb, off):
 @numba.njit(cache=True, inline='always', fastmath=_FM)
 def _rk4(c, x, v, u, e, dt, q0, qm, q1):
     """One classical RK4 step of (x, v, u, E) given q_e'' at t, t + dt/2 and t + dt."""
-    mu = c[C_MU]
-    psi = c[C_PSI]
-    g = c[C_INV_RZ]
+    return _rk4_of(c[C_MU], c[C_PSI], c[C_INV_RZ], c[C_LIN], c[C_K3], c[C_K5], c[C_2H],
+                   c[C_SIGMA], x, v, u, e, dt, q0, qm, q1)
+
+
+@numba.njit(cache=True, inline='always', fastmath=_FM)
+def _rk4_of(mu, psi, g, lin, k3, k5, c2h, sigma, x, v, u, e, dt, q0, qm, q1):
+    """
+    :func:`_rk4` from the coefficients ``C_MU``, ``C_PSI``, ``C_INV_RZ`` and those of
+    :func:`_accel`.
+    """
     k1x = v
-    k1v = _accel(c, x, v, u, q0)
+    k1v = _accel(lin, k3, k5, c2h, sigma, x, v, u, q0)
     k1u = mu * v - psi * u
     k1e = g * u * u
     x2 = x + 0.5 * dt * k1x
     v2 = v + 0.5 * dt * k1v
     u2 = u + 0.5 * dt * k1u
     k2x = v2
-    k2v = _accel(c, x2, v2, u2, qm)
+    k2v = _accel(lin, k3, k5, c2h, sigma, x2, v2, u2, qm)
     k2u = mu * v2 - psi * u2
     k2e = g * u2 * u2
     x3 = x + 0.5 * dt * k2x
     v3 = v + 0.5 * dt * k2v
     u3 = u + 0.5 * dt * k2u
     k3x = v3
-    k3v = _accel(c, x3, v3, u3, qm)
+    k3v = _accel(lin, k3, k5, c2h, sigma, x3, v3, u3, qm)
     k3u = mu * v3 - psi * u3
     k3e = g * u3 * u3
     x4 = x + dt * k3x
     v4 = v + dt * k3v
     u4 = u + dt * k3u
     k4x = v4
-    k4v = _accel(c, x4, v4, u4, q1)
+    k4v = _accel(lin, k3, k5, c2h, sigma, x4, v4, u4, q1)
     k4u = mu * v4 - psi * u4
     k4e = g * u4 * u4
     w = dt / 6.0
@@ -218,19 +269,12 @@ def _interval(c, t0, a0, r0, x, v, u, e, cb, sb, count, t1, a1, r1):
         if max(need_t, need_a) > MAX_SUBSTEPS:
             return ERR_SPAN, x, v, u, e, cb, sb, count
         n = max(math.ceil(need_t - 1e-6), math.ceil(need_a - 1e-6), 1)
-    r0h = r0 * h
-    r1h = r1 * h
-    inv_h = 1.0 / h
-    inv_h2 = inv_h * inv_h
+    r0h, r1h, inv_h, acc0, offm, wm, accm, acce = _hermite_terms(h, da, r0, r1)
     # Hermite rate and acceleration at s = 0 (the rate there is r0 by construction).
-    q0 = _qdd(c, cb, sb, r0, (6.0 * da - 4.0 * r0h - 2.0 * r1h) * inv_h2)
+    q0 = _qdd(c, cb, sb, r0, acc0)
     if n == 1:
         # One sub-step per sample (the common case at >= 1 kHz): straight-line code with
-        # the Hermite polynomials evaluated at s = 1/2 and s = 1 by hand.
-        offm = 0.125 * (r0h - r1h) + 0.5 * da
-        wm = (1.5 * da - 0.25 * (r0h + r1h)) * inv_h
-        accm = (r1h - r0h) * inv_h2
-        acce = (2.0 * r0h + 4.0 * r1h - 6.0 * da) * inv_h2
+        # the Hermite polynomials at s = 1/2 and s = 1 from _hermite_terms.
         cm, sm = _rotate(c, cb, sb, a0, 0.0, offm)
         cb, sb = _rotate(c, cb, sb, a0, 0.0, da)
         qm = _qdd(c, cm, sm, wm, accm)
@@ -271,15 +315,8 @@ def _lane_sincos(d):
     Valid for |d| <= 0.5.
     """
     d2 = d * d
-    c_short = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320))))
-    s_short = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
-        1.0 / 362880)))))
-    c_long = 1.0 + d2 * (-1.0 / 2 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (
-        1.0 / 40320 + d2 * (-1.0 / 3628800 + d2 * (1.0 / 479001600 + d2 * (
-            -1.0 / 87178291200.0)))))))
-    s_long = d * (1.0 + d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (
-        1.0 / 362880 + d2 * (-1.0 / 39916800 + d2 * (1.0 / 6227020800.0 + d2 * (
-            -1.0 / 1307674368000.0))))))))
+    c_short, s_short = _series_short(d, d2)
+    c_long, s_long = _series_long(d, d2)
     short = abs(d) <= 0.1
     return (c_short if short else c_long), (s_short if short else s_long)
 
@@ -301,15 +338,7 @@ def lanes_interval(cf, n_lanes, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs
     """
     h = t1 - t0
     da = a1 - a0
-    r0h = r0 * h
-    r1h = r1 * h
-    inv_h = 1.0 / h
-    inv_h2 = inv_h * inv_h
-    acc0 = (6.0 * da - 4.0 * r0h - 2.0 * r1h) * inv_h2
-    offm = 0.125 * (r0h - r1h) + 0.5 * da
-    wm = (1.5 * da - 0.25 * (r0h + r1h)) * inv_h
-    accm = (r1h - r0h) * inv_h2
-    acce = (2.0 * r0h + 4.0 * r1h - 6.0 * da) * inv_h2
+    _r0h, _r1h, _inv_h, acc0, offm, wm, accm, acce = _hermite_terms(h, da, r0, r1)
     iwh_r = cf[C_IWH]
     rho_r = cf[C_RHO]
     r5_r = cf[C_R5]
@@ -321,7 +350,6 @@ def lanes_interval(cf, n_lanes, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs
     mu_r = cf[C_MU]
     psi_r = cf[C_PSI]
     g_r = cf[C_INV_RZ]
-    w6 = h / 6.0
     for j in range(n_lanes):
         iwh = iwh_r[j]
         rho = rho_r[j]
@@ -331,66 +359,16 @@ def lanes_interval(cf, n_lanes, t0, a0, r0, t1, a1, r1, xs, vs, us, es, cbs, sbs
         dm = iwh * offm
         de = iwh * da
         # _qdd at s = 0, 1/2, 1 with cos/sin of phi5 rotated by the series (_rotate).
-        w5 = iwh * r0
-        a5 = iwh * acc0
-        q0 = r5 * ((cb + rho * (2.0 * cb * cb - 1.0)) * w5 * w5
-                   + (sb + 0.5 * rho * (2.0 * sb * cb)) * a5)
+        q0 = _qdd_of(iwh, rho, r5, cb, sb, r0, acc0)
         cd, sd = _lane_sincos(dm)
-        cm = cb * cd - sb * sd
-        sm = sb * cd + cb * sd
+        cm, sm = _turn(cb, sb, cd, sd)
         cd, sd = _lane_sincos(de)
-        c1 = cb * cd - sb * sd
-        s1 = sb * cd + cb * sd
-        w5 = iwh * wm
-        a5 = iwh * accm
-        qm = r5 * ((cm + rho * (2.0 * cm * cm - 1.0)) * w5 * w5
-                   + (sm + 0.5 * rho * (2.0 * sm * cm)) * a5)
-        w5 = iwh * r1
-        a5 = iwh * acce
-        q1 = r5 * ((c1 + rho * (2.0 * c1 * c1 - 1.0)) * w5 * w5
-                   + (s1 + 0.5 * rho * (2.0 * s1 * c1)) * a5)
-        # _rk4 with _accel written out.
-        lin = lin_r[j]
-        k3 = k3_r[j]
-        k5 = k5_r[j]
-        c2h = h2_r[j]
-        sig = sig_r[j]
-        mu = mu_r[j]
-        psi = psi_r[j]
-        g = g_r[j]
-        x = xs[j]
-        v = vs[j]
-        u = us[j]
-        e = es[j]
-        xx = x * x
-        k1v = -c2h * v - x * (lin + xx * (k3 + k5 * xx)) - sig * u - q0
-        k1u = mu * v - psi * u
-        k1e = g * u * u
-        x2 = x + 0.5 * h * v
-        v2 = v + 0.5 * h * k1v
-        u2 = u + 0.5 * h * k1u
-        xx = x2 * x2
-        k2v = -c2h * v2 - x2 * (lin + xx * (k3 + k5 * xx)) - sig * u2 - qm
-        k2u = mu * v2 - psi * u2
-        k2e = g * u2 * u2
-        x3 = x + 0.5 * h * v2
-        v3 = v + 0.5 * h * k2v
-        u3 = u + 0.5 * h * k2u
-        xx = x3 * x3
-        k3v = -c2h * v3 - x3 * (lin + xx * (k3 + k5 * xx)) - sig * u3 - qm
-        k3u = mu * v3 - psi * u3
-        k3e = g * u3 * u3
-        x4 = x + h * v3
-        v4 = v + h * k3v
-        u4 = u + h * k3u
-        xx = x4 * x4
-        k4v = -c2h * v4 - x4 * (lin + xx * (k3 + k5 * xx)) - sig * u4 - q1
-        k4u = mu * v4 - psi * u4
-        k4e = g * u4 * u4
-        nx[j] = x + w6 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-        nv[j] = v + w6 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v)
-        nu[j] = u + w6 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u)
-        ne[j] = e + w6 * (k1e + 2.0 * k2e + 2.0 * k3e + k4e)
+        c1, s1 = _turn(cb, sb, cd, sd)
+        qm = _qdd_of(iwh, rho, r5, cm, sm, wm, accm)
+        q1 = _qdd_of(iwh, rho, r5, c1, s1, r1, acce)
+        nx[j], nv[j], nu[j], ne[j] = _rk4_of(
+            mu_r[j], psi_r[j], g_r[j], lin_r[j], k3_r[j], k5_r[j], h2_r[j], sig_r[j],
+            xs[j], vs[j], us[j], es[j], h, q0, qm, q1)
         ncb[j] = c1
         nsb[j] = s1
 
@@ -404,15 +382,13 @@ def lanes_fit(inv_max_sub, steps_per_rad, abs_iwh, t0, a0, r0, t1, a1, r1):
     ``inv_max_sub``, ``steps_per_rad``, ``abs_iwh``: ``C_INV_MAX_SUB``, ``C_STEPS_PER_RAD``
     and ``|C_IWH|`` of one design, or the largest of each over a group: products round
     monotonically, so no lane exceeds a bound its largest coefficient meets, and one test
-    per sample covers the group. (Kept
-    out of :func:`lanes_interval`: a branch there stops its loop from vectorizing.)
+    per sample covers the group. (Kept out of :func:`lanes_interval`: a branch there stops
+    its loop from vectorizing.)
     """
     h = t1 - t0
     da = a1 - a0
     span = max(abs(da), abs(r0) * h, abs(r1) * h)
-    r0h = r0 * h
-    r1h = r1 * h
-    offm = 0.125 * (r0h - r1h) + 0.5 * da
+    offm = _hermite_terms(h, da, r0, r1)[4]
     return not (h * inv_max_sub > 1.000001 or span * steps_per_rad > 1.000001
                 or abs_iwh * abs(offm) > 0.5 or abs_iwh * abs(da) > 0.5)
 
