@@ -15,7 +15,6 @@ lost; < 5 % of one core at 100 Hz.
 
 import argparse
 import os
-import socket
 import subprocess
 import sys
 import time
@@ -24,20 +23,16 @@ import numpy as np
 
 from crane_ehs.opcua.client import BridgeClient
 from crane_ehs.opcua.config import BridgeParams
+from crane_ehs.testing import free_tcp_port
 
 
 def _load():
     return ', '.join(f'{v:.2f}' for v in os.getloadavg())
 
 
-def _port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
-
 
 def _server(rate, seconds, lead_in=3.0):
-    port = _port()
+    port = free_tcp_port()
     p = subprocess.Popen(
         [sys.executable, '-m', 'crane_ehs.cli', 'opcua-server', '--port', str(port),
          '--rate', str(rate), '--duration', str(seconds), '--lead-in', str(lead_in)],

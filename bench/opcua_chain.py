@@ -20,7 +20,6 @@ For kind hook_speed the bridge's offset is on the speed (1e-9 m/s): as small a p
 import argparse
 import math
 import os
-import socket
 
 import numpy as np
 
@@ -32,7 +31,7 @@ from crane_ehs.nodes.opcua_bridge import OpcUaBridge
 from crane_ehs.nodes.sensor_node import SensorNode
 from crane_ehs.opcua.server import CraneServer, ServerThread, hoist_samples, serve
 from crane_ehs.simulation import ChainConfig
-from crane_ehs.testing import Graph
+from crane_ehs.testing import Graph, free_tcp_port
 
 DURATION_S = 80.0
 LEAD_IN_S = 4.0
@@ -45,11 +44,6 @@ PACE = {100.0: 2.5, 20.0: 10.0}
 def _load():
     return ', '.join(f'{v:.2f}' for v in os.getloadavg())
 
-
-def _port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
 
 
 def offline_means(n=32):
@@ -101,7 +95,7 @@ def live_energy(axis, sample_hz, offset_rad):
     params = ({'axis_path': SHEAVE_PATH, 'kind': 'joint_state'} if axis == 'sheave'
               else {'kind': 'hook_speed'})
     th = ServerThread()
-    srv = CraneServer(port=_port())
+    srv = CraneServer(port=free_tcp_port())
     th.call(srv.start())
     try:
         with Graph() as g:

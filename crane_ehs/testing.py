@@ -26,6 +26,7 @@ process id when ``ROS_DOMAIN_ID`` is unset.
 from __future__ import annotations
 
 from pathlib import Path
+import socket
 import time
 from typing import Any, Callable, Iterable, TypeVar
 
@@ -38,9 +39,17 @@ from rclpy.qos import QoSProfile
 
 from crane_ehs.nodes.common import isolated_domain_id
 
-__all__ = ['Graph', 'Probe', 'config_path', 'isolated_domain_id', 'make_node', 'wait_for']
+__all__ = ['Graph', 'Probe', 'config_path', 'free_tcp_port', 'isolated_domain_id', 'make_node',
+           'wait_for']
 
 N = TypeVar('N', bound=Node)
+
+
+def free_tcp_port(host: str = '127.0.0.1') -> int:
+    """A TCP port on ``host`` that is free now (the OS picks it), for a test server."""
+    with socket.socket() as s:
+        s.bind((host, 0))
+        return s.getsockname()[1]
 
 
 def config_path(name: str = 'crane.yaml') -> Path:

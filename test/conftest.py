@@ -24,3 +24,13 @@ def colcon_install(tmp_path_factory):
         cwd=ws, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     return ws / 'install'
+
+
+@pytest.fixture
+def loop():
+    """An OPC UA ``ServerThread`` (asyncio loop in a thread) for servers and clients in tests."""
+    from crane_ehs.opcua.server import ServerThread
+
+    th = ServerThread()
+    yield th
+    th.close()

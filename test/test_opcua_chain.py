@@ -29,7 +29,6 @@ only differences:
 """
 
 import math
-import socket
 
 import numpy as np
 import pytest
@@ -46,18 +45,13 @@ from crane_ehs.nodes.opcua_bridge import OpcUaBridge  # noqa: E402
 from crane_ehs.nodes.sensor_node import SensorNode  # noqa: E402
 from crane_ehs.opcua.server import CraneServer, ServerThread, hoist_samples, serve  # noqa: E402
 from crane_ehs.simulation import ChainConfig  # noqa: E402
-from crane_ehs.testing import Graph, make_node  # noqa: E402
+from crane_ehs.testing import Graph, free_tcp_port, make_node  # noqa: E402
 
 pytestmark = pytest.mark.timeout(240)
 
 DURATION_S = 80.0       # two lifts and lowerings of the operating cycle
 LEAD_IN_S = 4.0         # the crane at rest while the bridge connects
 
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
 
 
 # Chaos averaging: offsets of the sheave angle far below any encoder's resolution [rad].
@@ -99,7 +93,7 @@ def offline_energy_j():
 
 def _run_chain(sample_hz, rate, **bridge_params):
     th = ServerThread()
-    srv = CraneServer(port=free_port())
+    srv = CraneServer(port=free_tcp_port())
     th.call(srv.start())
     try:
         with Graph() as g:
@@ -192,7 +186,7 @@ def test_live_chain_on_the_sheave_axis_matches_offline(offline_energy_j, sample_
 
 
 def test_unreachable_endpoint_fails_construction_with_one_line(ros_context):
-    port = free_port()
+    port = free_tcp_port()
     with pytest.raises(ConfigError) as exc:
         make_node(OpcUaBridge, context=ros_context,
                   params={'endpoint': f'opc.tcp://127.0.0.1:{port}'})
@@ -203,7 +197,7 @@ def test_main_exits_2_without_traceback():
     import subprocess
     import sys
 
-    port = free_port()
+    port = free_tcp_port()
     out = subprocess.run(
         [sys.executable, '-m', 'crane_ehs.nodes.opcua_bridge', '--ros-args', '-p',
          f'endpoint:=opc.tcp://127.0.0.1:{port}'], capture_output=True, text=True, timeout=60)
@@ -217,7 +211,7 @@ def test_wrong_type_and_disconnection_raise_diagnostics_error(ros_context):
     import time
 
     th = ServerThread()
-    srv = CraneServer(port=free_port())
+    srv = CraneServer(port=free_tcp_port())
     th.call(srv.start())
     node = make_node(OpcUaBridge, context=ros_context,
                      params={'endpoint': srv.endpoint, 'reconnect_initial_s': 0.1})
@@ -256,7 +250,7 @@ def test_bridge_recorder_analyze_path(tmp_path):
     from crane_ehs.nodes.recorder import RecorderNode
 
     th = ServerThread()
-    srv = CraneServer(port=free_port())
+    srv = CraneServer(port=free_tcp_port())
     th.call(srv.start())
     try:
         with Graph() as g:

@@ -1,7 +1,6 @@
 """``crane-ehs opcua-server`` as a product: a separate process on loopback, found by browsing."""
 
 from pathlib import Path
-import socket
 import subprocess
 import sys
 import time
@@ -13,20 +12,16 @@ pytest.importorskip('asyncua')
 
 from crane_ehs.opcua.client import BridgeClient  # noqa: E402
 from crane_ehs.opcua.config import BridgeParams  # noqa: E402
+from crane_ehs.testing import free_tcp_port  # noqa: E402
 
 pytestmark = pytest.mark.timeout(180)
 
 NODESETS = Path(__file__).resolve().parents[1] / '..' / 'shared' / 'vendor' / 'opcua-nodesets'
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
-
 
 def server(*args):
-    port = free_port()
+    port = free_tcp_port()
     p = subprocess.Popen([sys.executable, '-m', 'crane_ehs.cli', 'opcua-server', '--port',
                           str(port), *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)

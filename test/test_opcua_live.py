@@ -5,7 +5,6 @@ rejection of Bad / Uncertain values, unit conversion, reconnection, security, ba
 
 from datetime import datetime, timedelta, timezone
 import math
-import socket
 import time
 
 import numpy as np
@@ -18,23 +17,13 @@ from asyncua import Server, ua  # noqa: E402
 from crane_ehs.opcua.client import BridgeClient, StartupError  # noqa: E402
 from crane_ehs.opcua.config import BridgeParams  # noqa: E402
 from crane_ehs.opcua.security import generate_certificate  # noqa: E402
-from crane_ehs.opcua.server import CraneServer, ServerSample, ServerThread  # noqa: E402
+from crane_ehs.opcua.server import CraneServer, ServerSample  # noqa: E402
 from crane_ehs.opcua.units import UNECE_NAMESPACE, unit_id  # noqa: E402
+from crane_ehs.testing import free_tcp_port  # noqa: E402
 
 pytestmark = pytest.mark.timeout(120)
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
-
-
-@pytest.fixture
-def loop():
-    th = ServerThread()
-    yield th
-    th.close()
 
 
 def wait(pred, timeout_s=10.0):
@@ -73,7 +62,7 @@ def start_client(srv, sink, **params):
 
 
 def test_bad_and_uncertain_values_are_rejected_and_counted(loop):
-    srv = CraneServer(port=free_port())
+    srv = CraneServer(port=free_tcp_port())
     loop.call(srv.start())
     sink = Sink()
     c = start_client(srv, sink, kind='hook_speed', publishing_interval_ms=20.0)
@@ -105,7 +94,7 @@ def test_bad_and_uncertain_values_are_rejected_and_counted(loop):
 
 
 def test_millimetres_are_converted(loop):
-    srv = CraneServer(port=free_port(), units={'position': 'MMT', 'speed': 'C16',
+    srv = CraneServer(port=free_tcp_port(), units={'position': 'MMT', 'speed': 'C16',
                                                'load_mass': 'TNE'})
     loop.call(srv.start())
     sink = Sink()
@@ -145,7 +134,7 @@ async def _plc(port, *, unit='DD', datatype=ua.VariantType.Double, name='Sheave.
 
 
 def test_degrees_from_a_plain_plc_with_custom_node_ids(loop):
-    port = free_port()
+    port = free_tcp_port()
     srv, var, idx = loop.call(_plc(port))
     sink = Sink()
     p = BridgeParams(endpoint=f'opc.tcp://127.0.0.1:{port}', kind='angle',
@@ -174,7 +163,7 @@ def test_degrees_from_a_plain_plc_with_custom_node_ids(loop):
 
 
 def test_server_restart_reconnects_and_counts_the_gap(loop):
-    port = free_port()
+    port = free_tcp_port()
     srv = CraneServer(port=port)
     loop.call(srv.start())
     sink = Sink()
@@ -219,7 +208,7 @@ def test_encrypted_endpoint_with_user_and_password(loop, tmp_path, capfd, caplog
     secret = 'hoist-s3cret-pw'
     pw_file = tmp_path / 'pw'
     pw_file.write_text(secret + '\n')
-    srv = CraneServer(port=free_port(), security=('Basic256Sha256_SignAndEncrypt',),
+    srv = CraneServer(port=free_tcp_port(), security=('Basic256Sha256_SignAndEncrypt',),
                       certificate_file=s_cert, private_key_file=s_key,
                       users={'operator': secret})
     loop.call(srv.start())
@@ -267,7 +256,7 @@ def test_encrypted_endpoint_with_user_and_password(loop, tmp_path, capfd, caplog
 
 @pytest.mark.parametrize('case', ['unreachable', 'path', 'type', 'unit', 'no_eu_quantity'])
 def test_bad_input_is_one_line_naming_the_item(loop, case):
-    port = free_port()
+    port = free_tcp_port()
     srv = None
     if case == 'unreachable':
         p = BridgeParams(endpoint=f'opc.tcp://127.0.0.1:{port}')
@@ -299,7 +288,7 @@ def test_wrong_type_on_a_running_bridge_is_counted(loop):
     # asyncua's server refuses to serve a value of another type than the variable's
     # DataType, so the data change a foreign server could send is handed to the running
     # client's ingest on its own thread, where network data changes arrive.
-    srv = CraneServer(port=free_port())
+    srv = CraneServer(port=free_tcp_port())
     loop.call(srv.start())
     sink = Sink()
     c = start_client(srv, sink)

@@ -5,7 +5,6 @@ axis still found by discovery; recordings with and without the sheave. Loopback 
 """
 
 from pathlib import Path
-import socket
 import subprocess
 import sys
 import time
@@ -23,9 +22,9 @@ from crane_ehs.opcua.config import BridgeParams  # noqa: E402
 from crane_ehs.opcua.server import (  # noqa: E402
     CraneServer,
     ServerSample,
-    ServerThread,
     recording_samples,
 )
+from crane_ehs.testing import free_tcp_port  # noqa: E402
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -37,17 +36,6 @@ UNECE_URI = 'http://www.opcfoundation.org/UA/units/un/cefact'
 UNIT_ID = {'RAD': 0x524144, '2A': 0x3241, '2B': 0x3242, 'MTS': 0x4D5453}
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
-
-
-@pytest.fixture
-def loop():
-    th = ServerThread()
-    yield th
-    th.close()
 
 
 def nodesets_dir(official):
@@ -116,7 +104,7 @@ async def _inspect(endpoint):
 
 @pytest.mark.parametrize('official', [False, True], ids=['subset', 'official-nodesets'])
 def test_sheave_axis_names_type_units_and_ranges(loop, official, model_sheave_range):
-    srv = CraneServer(port=free_port(), nodesets_dir=nodesets_dir(official))
+    srv = CraneServer(port=free_tcp_port(), nodesets_dir=nodesets_dir(official))
     loop.call(srv.start())
     try:
         got = loop.call(_inspect(srv.endpoint))
@@ -150,7 +138,7 @@ def test_sheave_axis_names_type_units_and_ranges(loop, official, model_sheave_ra
 
 
 def test_no_sheave_axis_without_a_sheave(loop):
-    srv = CraneServer(port=free_port(), sheave_axis=False)
+    srv = CraneServer(port=free_tcp_port(), sheave_axis=False)
     loop.call(srv.start())
     try:
         got = []
@@ -184,7 +172,7 @@ def _collect(got, n, timeout_s=20.0):
     ('angle', {}), ('angle', {'sheave_position': 'DD'})],
     ids=['joint_state-rad', 'joint_state-degrees-rpm', 'angle-rad', 'angle-degrees'])
 def test_bridge_reads_the_sheave_axis_in_si(loop, kind, units):
-    srv = CraneServer(port=free_port(), units=units)
+    srv = CraneServer(port=free_tcp_port(), units=units)
     loop.call(srv.start())
     got = []
     c = BridgeClient(BridgeParams(endpoint=srv.endpoint, axis_path=SHEAVE_PATH, kind=kind),
@@ -257,7 +245,7 @@ def test_recording_with_and_without_the_sheave(tmp_path):
 @pytest.mark.parametrize('has', [True, False], ids=['with-sheave', 'without-sheave'])
 def test_cli_serves_the_sheave_axis_only_when_the_recording_has_it(tmp_path, has):
     cols = _csv(tmp_path / 'rec.csv', has)
-    port = free_port()
+    port = free_tcp_port()
     p = subprocess.Popen([sys.executable, '-m', 'crane_ehs.cli', 'opcua-server', '--port',
                           str(port), '--from', str(tmp_path / 'rec.csv'), '--rate', '2',
                           '--keep-serving'], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
