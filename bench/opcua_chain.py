@@ -45,7 +45,6 @@ def _load():
     return ', '.join(f'{v:.2f}' for v in os.getloadavg())
 
 
-
 def offline_means(n=32):
     """Offline ensemble means [J]: 'sheave' (the model's phi4) and 'hook' (v_hook / R4)."""
     cfg = ChainConfig.load(duration_s=DURATION_S)

@@ -167,8 +167,6 @@ def run_chain(cfg: Any, bag: Any, hoist: Any, harvester: Any, budget: Any, *,
 
 def _loop(cfg, bag, hoist, harvester, budget, total_n, block_n, record_every, progress, stop,
           pt, pending, enc) -> tuple[int, float, str | None]:
-    from rclpy.serialization import serialize_message
-
     from crane_ehs import conversions
     from crane_ehs.core.hoist import JOINT_NAMES
 
@@ -225,7 +223,7 @@ def _loop(cfg, bag, hoist, harvester, budget, total_n, block_n, record_every, pr
         c = stamp()
         # (t_ns, topic, message): measurements first, then the timers in sample order
         # (battery before diagnostics at one sample), sorted stably by time.
-        sparse: list[tuple[int, str, Any]] = []
+        sparse: list[tuple[int, str, bytes]] = []
         if made:
             hv = np.concatenate(([hook_v_prev if hook_v_prev is not None else hook_v[0]],
                                  hook_v))
@@ -252,7 +250,7 @@ def _loop(cfg, bag, hoist, harvester, budget, total_n, block_n, record_every, pr
         rows = np.searchsorted(ts, [x[0] for x in sparse], side='left').tolist()
         pending.add(ts, (s.joint_position[sel], s.joint_velocity[sel], s.joint_effort[sel],
                          u[sel], p[sel], e[sel]),
-                    [(i, topic, msg if isinstance(msg, bytes) else serialize_message(msg), tn)
+                    [(i, topic, msg, tn)
                      for i, (tn, topic, msg) in zip(rows, sparse)])
         if pending.blocks >= _WRITE_EVERY:
             pending.write(bag, enc)
